@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.22)
+project(termes VERSION 0.1.0 LANGUAGES CXX)
+
+# termes: planning and coordination for teams of TERMES construction robots.
+# The core libraries (core, planner, sim) are plain C++; only node executables
+# will touch middleware.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TERMES_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(TERMES_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TERMES_BUILD_BENCH "Build the Google Benchmark executables" ON)
+
+add_library(termes_warnings INTERFACE)
+target_compile_options(termes_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+if(TERMES_WERROR)
+  target_compile_options(termes_warnings INTERFACE -Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(planner)
+add_subdirectory(sim)
+add_subdirectory(bench)
+add_subdirectory(cli)
+
+if(TERMES_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,27 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "termes/core/Plan.hpp"
+#include "termes/planner/TreeKind.hpp"
+#include "termes/planner/Workspace.hpp"
+
+namespace termes::planner {
+
+/// Options of the single-robot planner. Defaults are defined here once; the
+/// command line prints them from this struct.
+struct PlannerOptions {
+  TreeKind tree = TreeKind::Rmst;
+};
+
+/// The spanning tree (parent array) a strategy picks for a workspace. Not
+/// defined for TreeKind::Tbt, which is not a single tree.
+std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind);
+
+/// The inner loop on a given tree: marker lists, then event-tree traversal.
+Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name);
+
+/// Plans `input` end to end: workspace, outer-loop tree, inner loop.
+Plan make_plan(const HeightMap& input, const PlannerOptions& options = {});
+
+}  // namespace termes::planner

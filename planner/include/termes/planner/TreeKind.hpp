@@ -1,0 +1,17 @@
+#pragma once
+#include <optional>
+#include <span>
+#include <string_view>
+
+namespace termes::planner {
+
+/// The outer-loop strategies of Kumar'14: which spanning tree of G to use.
+enum class TreeKind { Rbr, RbrLast, Cbc, CbcLast, Tbt, Mst, Rmst };
+
+/// Command-line name of a strategy ("rbr", "rbr-last", ...).
+std::string_view tree_name(TreeKind kind);
+std::optional<TreeKind> parse_tree_kind(std::string_view name);
+/// Every strategy, in the order tables print them.
+std::span<const TreeKind> all_tree_kinds();
+
+}  // namespace termes::planner

@@ -1,0 +1,66 @@
+#include "termes/planner/PlanGeneration.hpp"
+
+#include <utility>
+
+namespace termes::planner {
+
+namespace {
+struct EventNode {
+  int32_t node;
+  int32_t value;
+};
+}  // namespace
+
+void generate_actions(const RootedTree& tree, const MarkerLists& lists, std::vector<Action>& out) {
+  const int32_t root = tree.root();
+  const int32_t intervals = lists.length(root) - 1;  // M of Algorithm 4
+  std::vector<EventNode> stack;
+  std::vector<EventNode> kids;  // S can have many children
+  for (int32_t k = 1; k <= intervals; ++k) {
+    const bool positive = k % 2 == 1;
+    stack.push_back({root, 0});
+    while (!stack.empty()) {
+      const auto [node, v] = stack.back();
+      stack.pop_back();
+      const int32_t first = lists.of(node)[k - 1];  // interval k runs from marker k to k+1
+      if (node != root) {
+        // Algorithm 5 step 2 / Algorithm 6 step 2.
+        if (positive && v > first) out.push_back({Op::Add, node});
+        if (!positive && v < first) out.push_back({Op::Remove, node});
+      }
+      // The event-tree children of (node, v): values w of child super-nodes
+      // whose supporting node is v. In a positive tree the support of w is the
+      // lowest parent value >= w-1, i.e. max(first, w-1); in a negative tree
+      // the highest parent value <= w, i.e. min(first, w).
+      kids.clear();
+      auto take = [&](int32_t w) {
+        for (int32_t c : tree.children(node)) {
+          if (lists.length(c) <= k) continue;  // no k-th interval
+          const auto lc = lists.of(c);
+          const int32_t lo = std::min(lc[k - 1], lc[k]), hi = std::max(lc[k - 1], lc[k]);
+          if (w >= lo && w <= hi) kids.push_back({c, w});
+        }
+      };
+      if (positive) {
+        // Lower-valued siblings first (Algorithm 5 step 1).
+        if (v == first) {
+          take(first);
+          take(first + 1);
+        } else {
+          take(v + 1);
+        }
+      } else {
+        // Higher-valued siblings first (Algorithm 6 step 1).
+        if (v == first) {
+          take(first + 1);
+          take(first);
+        } else {
+          take(v);
+        }
+      }
+      stack.insert(stack.end(), kids.rbegin(), kids.rend());
+    }
+  }
+}
+
+}  // namespace termes::planner

@@ -1,0 +1,50 @@
+#include "termes/planner/Planner.hpp"
+
+#include <stdexcept>
+
+#include "termes/planner/MarkerLists.hpp"
+#include "termes/planner/PlanGeneration.hpp"
+#include "termes/planner/RootedTree.hpp"
+#include "termes/planner/SpanningTrees.hpp"
+#include "termes/planner/TowerByTower.hpp"
+
+namespace termes::planner {
+
+std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind) {
+  switch (kind) {
+    case TreeKind::Rbr: return row_by_row_tree(ws.grid, false);
+    case TreeKind::RbrLast: return row_by_row_tree(ws.grid, true);
+    case TreeKind::Cbc: return column_by_column_tree(ws.grid, false);
+    case TreeKind::CbcLast: return column_by_column_tree(ws.grid, true);
+    case TreeKind::Mst: return minimum_spanning_tree(ws);
+    case TreeKind::Rmst: return reweighted_mst(ws);
+    case TreeKind::Tbt: break;
+  }
+  throw std::invalid_argument("build_tree: tbt is not a single spanning tree");
+}
+
+Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name) {
+  const RootedTree tree(std::move(parent));
+  const MarkerLists lists = build_marker_lists(tree, ws.target);
+  Plan plan;
+  plan.tree = std::move(tree_name);
+  plan.actions.reserve(static_cast<size_t>(lists.total_variation()));
+  generate_actions(tree, lists, plan.actions);
+  plan.parent = tree.parent();
+  return plan;
+}
+
+Plan make_plan(const HeightMap& input, const PlannerOptions& options) {
+  const Workspace ws = compute_workspace(input);
+  Plan plan = options.tree == TreeKind::Tbt
+                  ? tower_by_tower(ws)
+                  : plan_on_tree(ws, build_tree(ws, options.tree), std::string(tree_name(options.tree)));
+  plan.input = ws.input;
+  plan.workspace = ws.grid;
+  plan.row_offset = ws.row_offset;
+  plan.col_offset = ws.col_offset;
+  plan.lower_bound = sum_of_heights(input);
+  return plan;
+}
+
+}  // namespace termes::planner

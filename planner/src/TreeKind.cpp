@@ -1,0 +1,33 @@
+#include "termes/planner/TreeKind.hpp"
+
+#include <array>
+
+namespace termes::planner {
+
+namespace {
+constexpr std::array kKinds = {TreeKind::Tbt, TreeKind::Rbr, TreeKind::RbrLast, TreeKind::Cbc,
+                               TreeKind::CbcLast, TreeKind::Mst, TreeKind::Rmst};
+}
+
+std::string_view tree_name(TreeKind kind) {
+  switch (kind) {
+    case TreeKind::Rbr: return "rbr";
+    case TreeKind::RbrLast: return "rbr-last";
+    case TreeKind::Cbc: return "cbc";
+    case TreeKind::CbcLast: return "cbc-last";
+    case TreeKind::Tbt: return "tbt";
+    case TreeKind::Mst: return "mst";
+    case TreeKind::Rmst: return "rmst";
+  }
+  return "?";
+}
+
+std::optional<TreeKind> parse_tree_kind(std::string_view name) {
+  for (TreeKind k : kKinds)
+    if (tree_name(k) == name) return k;
+  return std::nullopt;
+}
+
+std::span<const TreeKind> all_tree_kinds() { return kKinds; }
+
+}  // namespace termes::planner
