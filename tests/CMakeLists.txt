@@ -1,7 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# Unit and property tests of the libraries (no middleware).
 add_executable(termes_tests
-  test_structure_file.cpp)
-target_link_libraries(termes_tests PRIVATE termes::planner termes::sim GTest::gtest GTest::gtest_main fmt::fmt termes_warnings)
+  test_structure_file.cpp
+  test_plan_file.cpp
+  test_plan_checker.cpp
+  test_workspace.cpp
+  test_spanning_trees.cpp
+  test_marker_lists.cpp
+  test_planner_properties.cpp)
+target_link_libraries(termes_tests PRIVATE termes::planner termes::sim GTest::gtest GTest::gmock GTest::gtest_main
+  fmt::fmt termes_warnings)
 target_compile_definitions(termes_tests PRIVATE TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(termes_tests DISCOVERY_TIMEOUT 60)
+
+# The command line, end to end: exit codes, messages, files.
+add_test(NAME cli.end_to_end
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:termes> ${PROJECT_SOURCE_DIR}/data)
