@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -46,10 +47,20 @@ void append_matrix_json(std::string& out, const HeightMap& m) {
   out += ']';
 }
 
-std::string format_plan(const Plan& plan) {
+namespace {
+
+// Streams a plan through a bounded buffer, so writing a 13M-action plan
+// never holds the whole JSON text in memory.
+void emit_plan(const Plan& plan, std::ostream& sink) {
+  constexpr size_t kFlushAt = size_t{1} << 20;
   const Grid& g = plan.workspace;
   std::string out;
-  out.reserve(static_cast<size_t>(plan.actions.size()) * 14 + static_cast<size_t>(g.cells()) * 4 + 256);
+  out.reserve(kFlushAt + 4096);
+  auto flush_if_full = [&] {
+    if (out.size() < kFlushAt) return;
+    sink.write(out.data(), static_cast<std::streamsize>(out.size()));
+    out.clear();
+  };
   out += R"({"format":")";
   out += kPlanFormat;
   out += R"(","tree":")";
@@ -78,6 +89,7 @@ std::string format_plan(const Plan& plan) {
   for (int32_t i = 0; i < g.cells(); ++i) {
     if (i) out += (i % g.cols == 0) ? ",\n  " : ",";
     append_int(out, plan.parent[static_cast<size_t>(i)]);
+    flush_if_full();
   }
   out += "],\n\"actions\":[";
   bool first = true;
@@ -99,6 +111,7 @@ std::string format_plan(const Plan& plan) {
       out += ']';
     }
     out += ']';
+    flush_if_full();
   }
   out += "],\n\"stats\":{\"adds\":";
   const int64_t adds = plan.adds();
@@ -110,19 +123,26 @@ std::string format_plan(const Plan& plan) {
   out += ",\"lower_bound\":";
   append_int(out, plan.lower_bound);
   out += "}}\n";
-  return out;
+  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
+}
+
+}  // namespace
+
+std::string format_plan(const Plan& plan) {
+  std::ostringstream out;
+  emit_plan(plan, out);
+  return std::move(out).str();
 }
 
 void write_plan(const Plan& plan, const std::string& path) {
-  const std::string text = format_plan(plan);
   if (path == "-") {
-    std::cout.write(text.data(), static_cast<std::streamsize>(text.size()));
+    emit_plan(plan, std::cout);
     std::cout.flush();
     return;
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(path, "cannot open for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  emit_plan(plan, out);
   if (!out.flush()) throw InputError(path, "write failed");
 }
 

@@ -21,6 +21,7 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target) 
   m.offset_.assign(static_cast<size_t>(nodes), 0);
   m.length_.assign(static_cast<size_t>(nodes), 0);
   m.pool_.reserve(static_cast<size_t>(nodes) * 3);
+  m.active_.reserve(static_cast<size_t>(nodes) * 3);
   std::vector<int32_t> list;
   const auto& order = tree.bfs_order();
   for (auto it = order.rbegin(); it != order.rend(); ++it) {  // children before parents
@@ -55,6 +56,14 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target) 
     m.offset_[node] = static_cast<int64_t>(m.pool_.size());
     m.length_[node] = static_cast<int32_t>(list.size());
     m.pool_.insert(m.pool_.end(), list.begin(), list.end());
+    // Activity of interval k: this node moves, or some child's subtree does.
+    m.active_.push_back(0);
+    for (size_t k = 1; k < list.size(); ++k) {
+      bool any = list[k] != list[k - 1];
+      for (size_t c = 0; !any && c < kids.size(); ++c)
+        any = m.length_[kids[c]] > static_cast<int32_t>(k) && m.active(kids[c], static_cast<int32_t>(k));
+      m.active_.push_back(any ? 1 : 0);
+    }
   }
   for (int32_t v : m.of(tree.root()))
     if (v != 0) throw std::logic_error("marker lists: the reservoir needs a non-zero marker; workspace too small");

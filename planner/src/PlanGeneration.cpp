@@ -18,6 +18,7 @@ void generate_actions(const RootedTree& tree, const MarkerLists& lists, std::vec
   std::vector<EventNode> kids;  // S can have many children
   for (int32_t k = 1; k <= intervals; ++k) {
     const bool positive = k % 2 == 1;
+    if (!lists.active(root, k)) continue;
     stack.push_back({root, 0});
     while (!stack.empty()) {
       const auto [node, v] = stack.back();
@@ -35,7 +36,9 @@ void generate_actions(const RootedTree& tree, const MarkerLists& lists, std::vec
       kids.clear();
       auto take = [&](int32_t w) {
         for (int32_t c : tree.children(node)) {
-          if (lists.length(c) <= k) continue;  // no k-th interval
+          // No k-th interval, or nothing in the subtree moves in it: an
+          // inactive subtree's traversal would emit no action, so skip it.
+          if (lists.length(c) <= k || !lists.active(c, k)) continue;
           const auto lc = lists.of(c);
           const int32_t lo = std::min(lc[k - 1], lc[k]), hi = std::max(lc[k - 1], lc[k]);
           if (w >= lo && w <= hi) kids.push_back({c, w});
