@@ -7,9 +7,9 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <CLI/CLI.hpp>
 
 #include "termes/bench/PaperTables.hpp"
 #include "termes/core/InputError.hpp"
@@ -32,7 +32,8 @@ constexpr int kExitBadInput = 2;
 
 std::string tree_names() {
   std::string s;
-  for (auto k : planner::all_tree_kinds()) s += (s.empty() ? "" : ", ") + std::string(planner::tree_name(k));
+  for (auto k : planner::all_tree_kinds())
+    s += (s.empty() ? "" : ", ") + std::string(planner::tree_name(k));
   return s;
 }
 
@@ -52,63 +53,81 @@ struct PlanArgs {
 
 int run_plan(const PlanArgs& args) {
   const auto kind = planner::parse_tree_kind(args.tree);
-  if (!kind) throw InputError("--tree", fmt::format("unknown tree \"{}\"; choose one of {}", args.tree, tree_names()));
+  if (!kind)
+    throw InputError("--tree",
+                     fmt::format("unknown tree \"{}\"; choose one of {}", args.tree, tree_names()));
   const HeightMap input = read_structure(args.input);
   const auto t0 = std::chrono::steady_clock::now();
   const Plan plan = planner::make_plan(input, {*kind});
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::string checked = "no";
   if (!args.no_check) {
     const auto result = sim::check_plan(plan);
     if (!result.ok()) {
       // A planner bug, never the user's: refuse to write an illegal plan.
-      fmt::print(stderr, "termes: internal error: the {} plan is illegal: {}\n", args.tree, result.message());
+      fmt::print(stderr, "termes: internal error: the {} plan is illegal: {}\n", args.tree,
+                 result.message());
       return 3;
     }
     checked = result.reachability_checked ? "yes" : "yes(routes)";
   }
   if (!args.output.empty()) write_plan(plan, args.output);
   if (!args.quiet) {
-    const double ratio = plan.lower_bound ? static_cast<double>(plan.operations()) / static_cast<double>(plan.lower_bound) : 1.0;
+    const double ratio = plan.lower_bound ? static_cast<double>(plan.operations()) /
+                                                static_cast<double>(plan.lower_bound)
+                                          : 1.0;
     auto& out = args.output == "-" ? std::cerr : std::cout;
-    fmt::print(out, "tree={} operations={} adds={} removes={} lower_bound={} ratio={:.3f} time_ms={:.3f} checked={}\n",
-               plan.tree, plan.operations(), plan.adds(), plan.removes(), plan.lower_bound, ratio, ms, checked);
+    fmt::print(out,
+               "tree={} operations={} adds={} removes={} lower_bound={} ratio={:.3f} "
+               "time_ms={:.3f} checked={}\n",
+               plan.tree, plan.operations(), plan.adds(), plan.removes(), plan.lower_bound, ratio,
+               ms, checked);
   }
   return 0;
 }
 
 int run_check(const std::string& path, const std::string& reachability) {
   sim::PlanCheckOptions options;
-  if (reachability == "always") options.reachability = sim::PlanCheckOptions::Reachability::Always;
-  else if (reachability == "never") options.reachability = sim::PlanCheckOptions::Reachability::Never;
+  if (reachability == "always")
+    options.reachability = sim::PlanCheckOptions::Reachability::Always;
+  else if (reachability == "never")
+    options.reachability = sim::PlanCheckOptions::Reachability::Never;
   const Plan plan = read_plan(path);
   const auto result = sim::check_plan(plan, options);
   if (!result.ok()) {
     fmt::print("illegal: {}\n", result.message());
     return kExitViolation;
   }
-  fmt::print("legal: operations={} adds={} removes={} lower_bound={} reachability={}\n", plan.operations(),
-             plan.adds(), plan.removes(), plan.lower_bound, result.reachability_checked ? "checked" : "skipped");
+  fmt::print("legal: operations={} adds={} removes={} lower_bound={} reachability={}\n",
+             plan.operations(), plan.adds(), plan.removes(), plan.lower_bound,
+             result.reachability_checked ? "checked" : "skipped");
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"termes: plans for teams of TERMES construction robots (Kumar, Jung & Koenig, ICAPS 2014)"};
+  CLI::App app{
+      "termes: plans for teams of TERMES construction robots (Kumar, Jung & Koenig, ICAPS 2014)"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
 
   PlanArgs plan_args;
   auto* plan = app.add_subcommand("plan", "Plan a structure and print one summary line");
-  plan->add_option("input", plan_args.input, "Structure file (rows of heights; '-' = stdin)")->required();
-  plan->add_option("--tree", plan_args.tree, "Spanning tree strategy: " + tree_names())->capture_default_str();
-  plan->add_option("-o,--output", plan_args.output, "Write the termes-plan/1 JSON here ('-' = stdout)");
-  plan->add_flag("--no-check", plan_args.no_check, "Skip the independent plan checker (for huge runs)");
+  plan->add_option("input", plan_args.input, "Structure file (rows of heights; '-' = stdin)")
+      ->required();
+  plan->add_option("--tree", plan_args.tree, "Spanning tree strategy: " + tree_names())
+      ->capture_default_str();
+  plan->add_option("-o,--output", plan_args.output,
+                   "Write the termes-plan/1 JSON here ('-' = stdout)");
+  plan->add_flag("--no-check", plan_args.no_check,
+                 "Skip the independent plan checker (for huge runs)");
   plan->add_flag("-q,--quiet", plan_args.quiet, "Do not print the summary line");
 
   std::string check_path, reachability = "auto";
-  auto* check = app.add_subcommand("check", "Check a plan file: exit 0 if legal, 1 with the first violation");
+  auto* check =
+      app.add_subcommand("check", "Check a plan file: exit 0 if legal, 1 with the first violation");
   check->add_option("plan", check_path, "termes-plan/1 JSON file ('-' = stdin)")->required();
   check->add_option("--reachability", reachability, "BFS reachability check: auto, always or never")
       ->check(CLI::IsMember({"auto", "always", "never"}))
@@ -117,8 +136,11 @@ int main(int argc, char** argv) {
   bench::BenchOptions bench_options{TERMES_DATA_DIR, true};
   std::string table;
   auto* benchc = app.add_subcommand("bench", "Reproduce the paper's tables and the speed targets");
-  benchc->add_option("table", table, "table1, table2 or scale")->required()->check(CLI::IsMember({"table1", "table2", "scale"}));
-  benchc->add_option("--data", bench_options.data_dir, "Folder of bundled structures")->capture_default_str();
+  benchc->add_option("table", table, "table1, table2 or scale")
+      ->required()
+      ->check(CLI::IsMember({"table1", "table2", "scale"}));
+  benchc->add_option("--data", bench_options.data_dir, "Folder of bundled structures")
+      ->capture_default_str();
   bool bench_no_check = false;
   benchc->add_flag("--no-check", bench_no_check, "Do not check every plan");
 
@@ -126,11 +148,18 @@ int main(int argc, char** argv) {
   double gen_empty = 0.5;
   uint64_t gen_seed = 1;
   std::string gen_out = "-";
-  auto* gen = app.add_subcommand("generate", "Write a random structure (the paper's Table 1 recipe)");
+  auto* gen =
+      app.add_subcommand("generate", "Write a random structure (the paper's Table 1 recipe)");
   gen->add_option("--rows", gen_rows, "Rows")->check(CLI::Range(1, 10000))->capture_default_str();
-  gen->add_option("--cols", gen_cols, "Columns")->check(CLI::Range(1, 10000))->capture_default_str();
-  gen->add_option("--max-height", gen_height, "Heights are uniform in 1..max")->check(CLI::Range(1, 1000))->capture_default_str();
-  gen->add_option("--empty", gen_empty, "Fraction of empty cells")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  gen->add_option("--cols", gen_cols, "Columns")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  gen->add_option("--max-height", gen_height, "Heights are uniform in 1..max")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  gen->add_option("--empty", gen_empty, "Fraction of empty cells")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   gen->add_option("--seed", gen_seed, "Random seed")->capture_default_str();
   gen->add_option("-o,--output", gen_out, "Output file ('-' = stdout)")->capture_default_str();
 
@@ -155,7 +184,8 @@ int main(int argc, char** argv) {
       return bench::run_scale(std::cout, bench_options, self_path(argv[0]));
     }
     if (*gen) {
-      const std::string text = format_structure(random_structure(gen_rows, gen_cols, gen_height, gen_empty, gen_seed));
+      const std::string text =
+          format_structure(random_structure(gen_rows, gen_cols, gen_height, gen_empty, gen_seed));
       if (gen_out == "-") {
         std::cout << text;
       } else {

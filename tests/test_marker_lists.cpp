@@ -22,7 +22,8 @@ std::vector<int32_t> list_of(const MarkerLists& m, int32_t node) {
 // The 3x3 case, worked by hand. Heights:     Tree (a snake, then a fork):
 //   1 2 0                                    S -> (2,0) -> (1,0) -> (0,0) -> (0,1) -> (0,2)
 //   0 3 0                                                               (0,1) -> (1,1) -> (2,1)
-//   0 0 2                                                                        (1,1) -> (1,2) -> (2,2)
+//   0 0 2                                                                        (1,1) -> (1,2) ->
+//   (2,2)
 // Bottom-up with Algorithm 3 (paper's 1-based i; even i: max(prev, max child - 1),
 // odd i: min(prev, min child); then step 5 makes h the last marker):
 //   (0,2), (2,1): leaves of height 0         -> [0 0]

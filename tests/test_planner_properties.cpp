@@ -50,7 +50,8 @@ TEST_P(EveryTree, ThousandRandomInstancesGiveLegalPlansMatchingTheTotalVariation
     options.reachability = index++ % 25 == 0 ? sim::PlanCheckOptions::Reachability::Always
                                              : sim::PlanCheckOptions::Reachability::Never;
     const auto result = sim::check_plan(plan, options);
-    ASSERT_TRUE(result.ok()) << tree_name(kind) << " seed " << inst.seed << ": " << result.message();
+    ASSERT_TRUE(result.ok()) << tree_name(kind) << " seed " << inst.seed << ": "
+                             << result.message();
     EXPECT_GE(plan.operations(), sum_of_heights(inst.input));
 
     // Count operations per cell and compare with the marker lists.
@@ -59,7 +60,8 @@ TEST_P(EveryTree, ThousandRandomInstancesGiveLegalPlansMatchingTheTotalVariation
     if (kind == TreeKind::Tbt) {
       // Each tower's own chain: h adds on the tower, 2(h-d) on ramp cell d.
       int64_t squares = 0;
-      for (Eigen::Index k = 0; k < inst.input.size(); ++k) squares += int64_t{inst.input.data()[k]} * inst.input.data()[k];
+      for (Eigen::Index k = 0; k < inst.input.size(); ++k)
+        squares += int64_t{inst.input.data()[k]} * inst.input.data()[k];
       EXPECT_EQ(plan.operations(), squares);
       for (const Action& a : plan.actions) ASSERT_TRUE(a.has_route());
       continue;
@@ -96,7 +98,8 @@ TEST_P(EveryTree, SelfClimbableStructuresNeedNoRamps) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Trees, EveryTree, ::testing::ValuesIn(all_tree_kinds().begin(), all_tree_kinds().end()),
+INSTANTIATE_TEST_SUITE_P(Trees, EveryTree,
+                         ::testing::ValuesIn(all_tree_kinds().begin(), all_tree_kinds().end()),
                          [](const auto& param_info) {
                            std::string name(tree_name(param_info.param));
                            std::replace(name.begin(), name.end(), '-', '_');

@@ -91,14 +91,16 @@ int64_t tree_weight(const Workspace& ws, const std::vector<int32_t>& parent) {
 
 TEST(SpanningTrees, MstHasMinimumWeightAndIsATreeOfGridNeighbours) {
   for (uint64_t seed = 0; seed < 60; ++seed) {
-    const HeightMap input = random_structure(1 + static_cast<int32_t>(seed % 6), 1 + static_cast<int32_t>(seed % 5),
-                                             6, 0.3, seed);
+    const HeightMap input = random_structure(1 + static_cast<int32_t>(seed % 6),
+                                             1 + static_cast<int32_t>(seed % 5), 6, 0.3, seed);
     const Workspace ws = compute_workspace(input);
     const auto parent = minimum_spanning_tree(ws);
     const RootedTree tree(parent);  // throws on a cycle
     for (int32_t c = 0; c < ws.cells(); ++c) {
-      if (parent[c] == S) EXPECT_TRUE(ws.grid.is_boundary(c));
-      else EXPECT_TRUE(ws.grid.adjacent(c, parent[c]));
+      if (parent[c] == S)
+        EXPECT_TRUE(ws.grid.is_boundary(c));
+      else
+        EXPECT_TRUE(ws.grid.adjacent(c, parent[c]));
     }
     EXPECT_EQ(tree_weight(ws, parent), prim_weight(ws)) << "seed " << seed;
     EXPECT_EQ(parent, minimum_spanning_tree(ws)) << "deterministic";
@@ -110,7 +112,9 @@ TEST(SpanningTrees, UsefulnessOfALoneTowerIsItsRelativeShadow) {
   one(0, 0) = 3;
   const Workspace ws = compute_workspace(one);  // 5x5, tower at (2, 2)
   const auto u = usefulness_factors(ws);
-  auto at = [&](int r, int c) { return static_cast<double>(u[static_cast<size_t>(ws.grid.index(r, c))]); };
+  auto at = [&](int r, int c) {
+    return static_cast<double>(u[static_cast<size_t>(ws.grid.index(r, c))]);
+  };
   EXPECT_DOUBLE_EQ(at(2, 2), 1.0);        // own cell: s = h
   EXPECT_DOUBLE_EQ(at(1, 2), 2.0 / 3.0);  // distance 1
   EXPECT_DOUBLE_EQ(at(2, 0), 1.0 / 3.0);  // distance 2
@@ -124,14 +128,17 @@ TEST(SpanningTrees, UsefulnessSumsOverTowers) {
   two << 2, 0, 2;
   const Workspace ws = compute_workspace(two);  // 3x5, towers at (1,1) and (1,3)
   const auto u = usefulness_factors(ws);
-  auto at = [&](int r, int c) { return static_cast<double>(u[static_cast<size_t>(ws.grid.index(r, c))]); };
+  auto at = [&](int r, int c) {
+    return static_cast<double>(u[static_cast<size_t>(ws.grid.index(r, c))]);
+  };
   EXPECT_DOUBLE_EQ(at(1, 2), 1.0);  // half a shadow from each tower
   EXPECT_DOUBLE_EQ(at(1, 1), 1.0);
   EXPECT_DOUBLE_EQ(at(0, 2), 0.0);
 }
 
 // rmst weight of an edge, in long double (for a tolerance comparison only).
-long double rmst_weight(const Workspace& ws, const std::vector<long double>& u, int32_t a, int32_t b) {
+long double rmst_weight(const Workspace& ws, const std::vector<long double>& u, int32_t a,
+                        int32_t b) {
   return (1.0L + std::abs(ws.height(a) - ws.height(b))) / (1.0L + u[a] + u[b]);
 }
 

@@ -7,7 +7,8 @@ namespace termes::planner {
 namespace {
 
 HeightMap matrix(std::initializer_list<std::initializer_list<int32_t>> rows) {
-  HeightMap m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.begin()->size()));
+  HeightMap m(static_cast<Eigen::Index>(rows.size()),
+              static_cast<Eigen::Index>(rows.begin()->size()));
   Eigen::Index r = 0;
   for (const auto& row : rows) {
     Eigen::Index c = 0;

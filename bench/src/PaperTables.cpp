@@ -39,7 +39,8 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // Plans and (optionally) checks; returns the operation count or -1 if illegal.
-int64_t operations(const HeightMap& input, TreeKind kind, const BenchOptions& options, std::ostream& out) {
+int64_t operations(const HeightMap& input, TreeKind kind, const BenchOptions& options,
+                   std::ostream& out) {
   const Plan plan = planner::make_plan(input, {kind});
   if (options.check) {
     const auto result = sim::check_plan(plan);
@@ -64,15 +65,20 @@ constexpr std::array<PaperRow, 9> kTable1 = {{{10, {7537, 4139, 1799, 1701}},
                                               {70, {2751, 2445, 1691, 1299}},
                                               {80, {1583, 1465, 1159, 773}},
                                               {90, {812, 812, 770, 552}}}};
-constexpr std::array<TreeKind, 4> kTable1Trees = {TreeKind::Tbt, TreeKind::Rbr, TreeKind::Mst, TreeKind::Rmst};
+constexpr std::array<TreeKind, 4> kTable1Trees = {TreeKind::Tbt, TreeKind::Rbr, TreeKind::Mst,
+                                                  TreeKind::Rmst};
 
 }  // namespace
 
 int run_table1(std::ostream& out, const BenchOptions& options) {
   constexpr int kSeeds = 5;
-  fmt::print(out, "Table 1: 10x10, heights uniform in 1..15, exactly p% empty cells, {} seeds per row.\n", kSeeds);
+  fmt::print(
+      out, "Table 1: 10x10, heights uniform in 1..15, exactly p% empty cells, {} seeds per row.\n",
+      kSeeds);
   fmt::print(out, "Medians of operations; the paper's numbers in brackets.\n\n");
-  fmt::print(out, "| %Empty | sum h | TBT (paper) | RBR (paper) | MST (paper) | RMST (paper) | RMST/RBR |\n");
+  fmt::print(
+      out,
+      "| %Empty | sum h | TBT (paper) | RBR (paper) | MST (paper) | RMST (paper) | RMST/RBR |\n");
   fmt::print(out, "|---:|---:|---:|---:|---:|---:|---:|\n");
   int illegal = 0, ordered_rows = 0, ratio_rows = 0, within_25 = 0, cells_compared = 0;
   int rmst_below_mst = 0, instances = 0;
@@ -81,7 +87,8 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
     std::vector<int64_t> sums;
     for (int seed = 0; seed < kSeeds; ++seed) {
       const HeightMap input =
-          random_structure(10, 10, 15, row.empty_percent / 100.0, static_cast<uint64_t>(row.empty_percent * 1000 + seed));
+          random_structure(10, 10, 15, row.empty_percent / 100.0,
+                           static_cast<uint64_t>(row.empty_percent * 1000 + seed));
       sums.push_back(sum_of_heights(input));
       for (size_t t = 0; t < kTable1Trees.size(); ++t) {
         const int64_t n = operations(input, kTable1Trees[t], options, out);
@@ -101,13 +108,15 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
     const double ratio = static_cast<double>(med[3]) / static_cast<double>(med[1]);
     if (med[0] > med[1] && med[1] > med[2] && med[2] > med[3]) ++ordered_rows;
     if (ratio >= 0.45 && ratio <= 0.65) ++ratio_rows;
-    fmt::print(out, "| {} | {} | {} ({}) | {} ({}) | {} ({}) | {} ({}) | {:.2f} |\n", row.empty_percent, median(sums),
-               med[0], row.ops[0], med[1], row.ops[1], med[2], row.ops[2], med[3], row.ops[3], ratio);
+    fmt::print(out, "| {} | {} | {} ({}) | {} ({}) | {} ({}) | {} ({}) | {:.2f} |\n",
+               row.empty_percent, median(sums), med[0], row.ops[0], med[1], row.ops[1], med[2],
+               row.ops[2], med[3], row.ops[3], ratio);
   }
-  fmt::print(out, "\nshape: tbt>rbr>mst>rmst in {}/9 rows; rmst/rbr in [0.45,0.65] in {}/9 rows; "
-                  "rmst<mst on {}/{} instances ({:.0f}%); medians within 25% of the paper: {}/{}\n",
-             ordered_rows, ratio_rows, rmst_below_mst, instances, 100.0 * rmst_below_mst / instances, within_25,
-             cells_compared);
+  fmt::print(out,
+             "\nshape: tbt>rbr>mst>rmst in {}/9 rows; rmst/rbr in [0.45,0.65] in {}/9 rows; "
+             "rmst<mst on {}/{} instances ({:.0f}%); medians within 25% of the paper: {}/{}\n",
+             ordered_rows, ratio_rows, rmst_below_mst, instances,
+             100.0 * rmst_below_mst / instances, within_25, cells_compared);
   fmt::print(out, "illegal plans: {}\n", illegal);
   return illegal ? 1 : 0;
 }
@@ -130,8 +139,11 @@ int run_table2(std::ostream& out, const BenchOptions& options) {
       {"four_towers.txt", "four 3-high towers", {}},
       {"stepped_pyramid.txt", "stepped pyramid", {}},
   }};
-  fmt::print(out, "Table 2: operations per tree; the paper's numbers in brackets (approximate models differ).\n\n");
-  fmt::print(out, "| Model | Matrix | Max H | sum h | TBT | RBR | MST | RMST | best of all trees |\n");
+  fmt::print(out,
+             "Table 2: operations per tree; the paper's numbers in brackets (approximate models "
+             "differ).\n\n");
+  fmt::print(out,
+             "| Model | Matrix | Max H | sum h | TBT | RBR | MST | RMST | best of all trees |\n");
   fmt::print(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
   int illegal = 0;
   for (const Model& m : models) {
@@ -152,8 +164,9 @@ int run_table2(std::ostream& out, const BenchOptions& options) {
     auto cell = [&](size_t t) {
       return m.paper[t] ? fmt::format("{} ({})", ops[t], m.paper[t]) : fmt::format("{}", ops[t]);
     };
-    fmt::print(out, "| {} | {}x{} | {} | {} | {} | {} | {} | {} | {} {} |\n", m.name, input.rows(), input.cols(),
-               input.maxCoeff(), sum_of_heights(input), cell(0), cell(1), cell(2), cell(3), best, best_name);
+    fmt::print(out, "| {} | {}x{} | {} | {} | {} | {} | {} | {} | {} {} |\n", m.name, input.rows(),
+               input.cols(), input.maxCoeff(), sum_of_heights(input), cell(0), cell(1), cell(2),
+               cell(3), best, best_name);
   }
   fmt::print(out, "illegal plans: {}\n", illegal);
   return illegal ? 1 : 0;
@@ -171,8 +184,8 @@ int run_scale(std::ostream& out, const BenchOptions& options, const std::string&
       t.push_back(seconds_since(t0));
       if (rep == 0 && options.check && !sim::check_plan(plan).ok()) ++illegal;
     }
-    fmt::print(out, "rmst 10x10 H15 50% empty: median {:.3f} ms over {} runs (target < 1 ms)\n", median(t) * 1e3,
-               t.size());
+    fmt::print(out, "rmst 10x10 H15 50% empty: median {:.3f} ms over {} runs (target < 1 ms)\n",
+               median(t) * 1e3, t.size());
   }
   {
     const HeightMap input = random_structure(200, 200, 15, 0.5, 7);
@@ -184,12 +197,15 @@ int run_scale(std::ostream& out, const BenchOptions& options, const std::string&
       t.push_back(seconds_since(t0));
       ops = plan.operations();
     }
-    fmt::print(out, "rmst 200x200 H15 50% empty: median {:.3f} s over {} runs, {} operations (target < 1 s)\n",
-               median(t), t.size(), ops);
+    fmt::print(
+        out,
+        "rmst 200x200 H15 50% empty: median {:.3f} s over {} runs, {} operations (target < 1 s)\n",
+        median(t), t.size(), ops);
   }
   {
     // The real command line on 1000x1000, as a child process.
-    const auto dir = std::filesystem::temp_directory_path() / fmt::format("termes-scale-{}", getpid());
+    const auto dir =
+        std::filesystem::temp_directory_path() / fmt::format("termes-scale-{}", getpid());
     std::filesystem::create_directories(dir);
     const std::string in = (dir / "big.txt").string(), plan_path = (dir / "big-plan.json").string();
     {
@@ -199,19 +215,22 @@ int run_scale(std::ostream& out, const BenchOptions& options, const std::string&
     const auto t0 = Clock::now();
     const pid_t pid = fork();
     if (pid == 0) {
-      execl(self.c_str(), self.c_str(), "plan", in.c_str(), "--tree", "rmst", "-o", plan_path.c_str(), "--quiet",
-            static_cast<char*>(nullptr));
+      execl(self.c_str(), self.c_str(), "plan", in.c_str(), "--tree", "rmst", "-o",
+            plan_path.c_str(), "--quiet", static_cast<char*>(nullptr));
       _exit(127);
     }
     int status = 0;
     rusage usage{};
     wait4(pid, &status, 0, &usage);
     const double wall = seconds_since(t0);
-    const auto bytes = std::filesystem::exists(plan_path) ? std::filesystem::file_size(plan_path) : 0;
+    const auto bytes =
+        std::filesystem::exists(plan_path) ? std::filesystem::file_size(plan_path) : 0;
     fmt::print(out,
-               "termes plan 1000x1000 H15 50% empty (rmst, checked, JSON written): {:.2f} s wall, peak RSS {:.2f} GiB, "
+               "termes plan 1000x1000 H15 50% empty (rmst, checked, JSON written): {:.2f} s wall, "
+               "peak RSS {:.2f} GiB, "
                "{:.0f} MiB of JSON, exit {} (target < 10 s, < 4 GiB)\n",
-               wall, static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0), static_cast<double>(bytes) / (1 << 20),
+               wall, static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0),
+               static_cast<double>(bytes) / (1 << 20),
                WIFEXITED(status) ? WEXITSTATUS(status) : -1);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++illegal;
     std::filesystem::remove_all(dir);

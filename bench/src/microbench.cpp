@@ -23,11 +23,16 @@ void BM_Plan(benchmark::State& state, TreeKind kind) {
 
 void BM_Check(benchmark::State& state) {
   const auto side = static_cast<int32_t>(state.range(0));
-  const termes::Plan plan = termes::planner::make_plan(termes::random_structure(side, side, 15, 0.5, 42));
+  const termes::Plan plan =
+      termes::planner::make_plan(termes::random_structure(side, side, 15, 0.5, 42));
   for (auto _ : state) benchmark::DoNotOptimize(termes::sim::check_plan(plan).ok());
 }
 
-BENCHMARK_CAPTURE(BM_Plan, rmst, TreeKind::Rmst)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, rmst, TreeKind::Rmst)
+    ->Arg(10)
+    ->Arg(50)
+    ->Arg(200)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, mst, TreeKind::Mst)->Arg(10)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, rbr, TreeKind::Rbr)->Arg(10)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Check)->Arg(10)->Arg(200)->Unit(benchmark::kMillisecond);

@@ -45,7 +45,8 @@ std::string read_file_limited(const std::string& path, int64_t max_bytes) {
   in.seekg(0, std::ios::end);
   const auto size = static_cast<int64_t>(in.tellg());
   if (size > max_bytes)
-    throw InputError(path, fmt::format("{} bytes, larger than the limit of {} bytes", size, max_bytes));
+    throw InputError(path,
+                     fmt::format("{} bytes, larger than the limit of {} bytes", size, max_bytes));
   in.seekg(0, std::ios::beg);
   if (size > 0) data.reserve(static_cast<size_t>(size));
   slurp(in, path);

@@ -128,14 +128,30 @@ std::string JsonCursor::read_string() {
     if (pos_ >= text_.size()) fail("unterminated string");
     const char esc = text_[pos_++];
     switch (esc) {
-      case '"': out += '"'; break;
-      case '\\': out += '\\'; break;
-      case '/': out += '/'; break;
-      case 'b': out += '\b'; break;
-      case 'f': out += '\f'; break;
-      case 'n': out += '\n'; break;
-      case 'r': out += '\r'; break;
-      case 't': out += '\t'; break;
+      case '"':
+        out += '"';
+        break;
+      case '\\':
+        out += '\\';
+        break;
+      case '/':
+        out += '/';
+        break;
+      case 'b':
+        out += '\b';
+        break;
+      case 'f':
+        out += '\f';
+        break;
+      case 'n':
+        out += '\n';
+        break;
+      case 'r':
+        out += '\r';
+        break;
+      case 't':
+        out += '\t';
+        break;
       case 'u': {
         if (pos_ + 4 > text_.size()) fail("truncated \\u escape");
         unsigned code = 0;
@@ -171,7 +187,8 @@ int64_t JsonCursor::read_int(int64_t lo, int64_t hi) {
   auto [p, ec] = std::from_chars(first, last, value);
   if (ec == std::errc::result_out_of_range) fail("integer out of range");
   if (ec != std::errc() || p == first) fail("expected an integer");
-  if (p < last && (*p == '.' || *p == 'e' || *p == 'E')) fail("expected an integer, not a fraction");
+  if (p < last && (*p == '.' || *p == 'e' || *p == 'E'))
+    fail("expected an integer, not a fraction");
   if (value < lo || value > hi) fail(fmt::format("{} is outside [{}, {}]", value, lo, hi));
   pos_ = static_cast<size_t>(p - text_.data());
   return value;

@@ -5,7 +5,8 @@
 namespace termes {
 
 int64_t Plan::adds() const {
-  return std::count_if(actions.begin(), actions.end(), [](const Action& a) { return a.op == Op::Add; });
+  return std::count_if(actions.begin(), actions.end(),
+                       [](const Action& a) { return a.op == Op::Add; });
 }
 
 int64_t Plan::removes() const { return operations() - adds(); }

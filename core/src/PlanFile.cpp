@@ -183,26 +183,36 @@ Plan parse_plan(std::string_view text, const std::string& source) {
   while (json.next_key(key)) {
     if (key == "format") {
       format = json.read_string();
-      if (*format != kPlanFormat) json.fail(fmt::format("unsupported format \"{}\", expected \"{}\"", *format, kPlanFormat));
+      if (*format != kPlanFormat)
+        json.fail(fmt::format("unsupported format \"{}\", expected \"{}\"", *format, kPlanFormat));
     } else if (key == "tree") {
       plan.tree = json.read_string();
     } else if (key == "input") {
       have_input = true;
       json.begin_object();
       while (json.next_key(sub)) {
-        if (sub == "rows") in_rows = json.read_int(1, limits::kMaxInputSide);
-        else if (sub == "cols") in_cols = json.read_int(1, limits::kMaxInputSide);
-        else if (sub == "heights") plan.input = read_matrix_json(json);
-        else json.skip_value();
+        if (sub == "rows")
+          in_rows = json.read_int(1, limits::kMaxInputSide);
+        else if (sub == "cols")
+          in_cols = json.read_int(1, limits::kMaxInputSide);
+        else if (sub == "heights")
+          plan.input = read_matrix_json(json);
+        else
+          json.skip_value();
       }
     } else if (key == "workspace") {
       json.begin_object();
       while (json.next_key(sub)) {
-        if (sub == "rows") ws_rows = json.read_int(1, limits::kMaxInputSide * 4);
-        else if (sub == "cols") ws_cols = json.read_int(1, limits::kMaxInputSide * 4);
-        else if (sub == "row_offset") row_off = json.read_int(0, limits::kMaxInputSide * 4);
-        else if (sub == "col_offset") col_off = json.read_int(0, limits::kMaxInputSide * 4);
-        else json.skip_value();
+        if (sub == "rows")
+          ws_rows = json.read_int(1, limits::kMaxInputSide * 4);
+        else if (sub == "cols")
+          ws_cols = json.read_int(1, limits::kMaxInputSide * 4);
+        else if (sub == "row_offset")
+          row_off = json.read_int(0, limits::kMaxInputSide * 4);
+        else if (sub == "col_offset")
+          col_off = json.read_int(0, limits::kMaxInputSide * 4);
+        else
+          json.skip_value();
       }
     } else if (key == "initial") {
       plan.initial = read_matrix_json(json);
@@ -210,8 +220,10 @@ Plan parse_plan(std::string_view text, const std::string& source) {
       have_parent = true;
       json.begin_array();
       while (json.next_item()) {
-        if (static_cast<int64_t>(plan.parent.size()) >= limits::kMaxWorkspaceCells) json.fail("too many entries");
-        plan.parent.push_back(static_cast<int32_t>(json.read_int(-1, limits::kMaxWorkspaceCells - 1)));
+        if (static_cast<int64_t>(plan.parent.size()) >= limits::kMaxWorkspaceCells)
+          json.fail("too many entries");
+        plan.parent.push_back(
+            static_cast<int32_t>(json.read_int(-1, limits::kMaxWorkspaceCells - 1)));
       }
     } else if (key == "actions") {
       have_actions = true;
@@ -223,9 +235,12 @@ Plan parse_plan(std::string_view text, const std::string& source) {
         json.begin_array();
         if (!json.next_item()) json.fail("expected [op, row, col]");
         const std::string op = json.read_string();
-        if (op == "+") a.op = Op::Add;
-        else if (op == "-") a.op = Op::Remove;
-        else json.fail(fmt::format("unknown op \"{}\", expected \"+\" or \"-\"", op));
+        if (op == "+")
+          a.op = Op::Add;
+        else if (op == "-")
+          a.op = Op::Remove;
+        else
+          json.fail(fmt::format("unknown op \"{}\", expected \"+\" or \"-\"", op));
         if (!json.next_item()) json.fail("missing row");
         const auto r = static_cast<int32_t>(json.read_int(0, limits::kMaxInputSide * 4));
         if (!json.next_item()) json.fail("missing column");
@@ -235,7 +250,8 @@ Plan parse_plan(std::string_view text, const std::string& source) {
           a.route_offset = static_cast<int32_t>(route_coords.size());
           json.begin_array();
           while (json.next_item()) {
-            if (route_coords.size() - static_cast<size_t>(a.route_offset) >= limits::kMaxRouteLength)
+            if (route_coords.size() - static_cast<size_t>(a.route_offset) >=
+                limits::kMaxRouteLength)
               json.fail("route too long");
             json.begin_array();
             if (!json.next_item()) json.fail("expected [row, col]");
@@ -253,11 +269,16 @@ Plan parse_plan(std::string_view text, const std::string& source) {
     } else if (key == "stats") {
       json.begin_object();
       while (json.next_key(sub)) {
-        if (sub == "adds") s_adds = json.read_int(0, INT64_MAX);
-        else if (sub == "removes") s_removes = json.read_int(0, INT64_MAX);
-        else if (sub == "operations") s_ops = json.read_int(0, INT64_MAX);
-        else if (sub == "lower_bound") plan.lower_bound = json.read_int(0, INT64_MAX);
-        else json.skip_value();
+        if (sub == "adds")
+          s_adds = json.read_int(0, INT64_MAX);
+        else if (sub == "removes")
+          s_removes = json.read_int(0, INT64_MAX);
+        else if (sub == "operations")
+          s_ops = json.read_int(0, INT64_MAX);
+        else if (sub == "lower_bound")
+          plan.lower_bound = json.read_int(0, INT64_MAX);
+        else
+          json.skip_value();
       }
     } else {
       json.skip_value();  // unknown keys are allowed, for forward compatibility
@@ -293,7 +314,8 @@ Plan parse_plan(std::string_view text, const std::string& source) {
   if (plan.row_offset + plan.input.rows() > g.rows || plan.col_offset + plan.input.cols() > g.cols)
     bad("workspace", "the input does not fit inside the workspace at the given offsets");
   if (static_cast<int64_t>(plan.parent.size()) != g.cells())
-    bad("parent", fmt::format("{} entries, expected rows*cols = {}", plan.parent.size(), g.cells()));
+    bad("parent",
+        fmt::format("{} entries, expected rows*cols = {}", plan.parent.size(), g.cells()));
   for (size_t i = 0; i < plan.parent.size(); ++i)
     if (plan.parent[i] >= g.cells()) bad(fmt::format("parent[{}]", i), "outside the workspace");
   if (plan.initial && (plan.initial->rows() != g.rows || plan.initial->cols() != g.cols))
@@ -302,22 +324,27 @@ Plan parse_plan(std::string_view text, const std::string& source) {
   for (size_t i = 0; i < coords.size(); ++i) {
     const auto [r, c] = coords[i];
     if (!g.contains(r, c))
-      bad(fmt::format("actions[{}]", i), fmt::format("cell ({}, {}) is outside the {}x{} workspace", r, c, g.rows, g.cols));
+      bad(fmt::format("actions[{}]", i),
+          fmt::format("cell ({}, {}) is outside the {}x{} workspace", r, c, g.rows, g.cols));
     plan.actions[i].cell = g.index(r, c);
   }
   plan.route_cells.reserve(route_coords.size());
   for (size_t i = 0; i < route_coords.size(); ++i) {
     const auto [r, c] = route_coords[i];
     if (!g.contains(r, c))
-      bad("actions", fmt::format("route cell ({}, {}) is outside the {}x{} workspace", r, c, g.rows, g.cols));
+      bad("actions",
+          fmt::format("route cell ({}, {}) is outside the {}x{} workspace", r, c, g.rows, g.cols));
     plan.route_cells.push_back(g.index(r, c));
   }
   const int64_t adds = plan.adds();
-  if (s_adds && *s_adds != adds) bad("stats.adds", fmt::format("{} but the plan has {} adds", *s_adds, adds));
+  if (s_adds && *s_adds != adds)
+    bad("stats.adds", fmt::format("{} but the plan has {} adds", *s_adds, adds));
   if (s_removes && *s_removes != plan.operations() - adds)
-    bad("stats.removes", fmt::format("{} but the plan has {} removes", *s_removes, plan.operations() - adds));
+    bad("stats.removes",
+        fmt::format("{} but the plan has {} removes", *s_removes, plan.operations() - adds));
   if (s_ops && *s_ops != plan.operations())
-    bad("stats.operations", fmt::format("{} but the plan has {} actions", *s_ops, plan.operations()));
+    bad("stats.operations",
+        fmt::format("{} but the plan has {} actions", *s_ops, plan.operations()));
   return plan;
 }
 

@@ -22,7 +22,8 @@ std::string describe(char ch) {
 
 HeightMap parse_structure(std::string_view text, const std::string& source) {
   if (static_cast<int64_t>(text.size()) > limits::kMaxStructureBytes)
-    throw InputError(source, fmt::format("larger than the limit of {} bytes", limits::kMaxStructureBytes));
+    throw InputError(source,
+                     fmt::format("larger than the limit of {} bytes", limits::kMaxStructureBytes));
   std::vector<int32_t> values;
   int64_t cols = -1, rows = 0, first_row_line = 0;
   int64_t line = 1;
@@ -34,28 +35,35 @@ HeightMap parse_structure(std::string_view text, const std::string& source) {
     size_t i = 0;
     while (i < row.size()) {
       const char ch = row[i];
-      if (is_space(ch)) { ++i; continue; }
+      if (is_space(ch)) {
+        ++i;
+        continue;
+      }
       if (ch == '#') break;
       const auto column = static_cast<int64_t>(i) + 1;
       if (ch == '-' && i + 1 < row.size() && is_digit(row[i + 1]))
-        throw InputError(source, line, column, "negative height; heights must be non-negative integers");
-      if (!is_digit(ch))
         throw InputError(source, line, column,
-                         fmt::format("unexpected {}; expected a non-negative integer", describe(ch)));
+                         "negative height; heights must be non-negative integers");
+      if (!is_digit(ch))
+        throw InputError(
+            source, line, column,
+            fmt::format("unexpected {}; expected a non-negative integer", describe(ch)));
       int64_t value = 0;
       size_t j = i;
       while (j < row.size() && is_digit(row[j])) {
         value = value * 10 + (row[j] - '0');
         if (value > limits::kMaxHeight)
-          throw InputError(source, line, column,
-                           fmt::format("height {}{} is above the limit of {}", row.substr(i, j - i + 1),
-                                       j + 1 < row.size() && is_digit(row[j + 1]) ? "..." : "",
-                                       limits::kMaxHeight));
+          throw InputError(
+              source, line, column,
+              fmt::format("height {}{} is above the limit of {}", row.substr(i, j - i + 1),
+                          j + 1 < row.size() && is_digit(row[j + 1]) ? "..." : "",
+                          limits::kMaxHeight));
         ++j;
       }
       if (j < row.size() && !is_space(row[j]) && row[j] != '#')
-        throw InputError(source, line, static_cast<int64_t>(j) + 1,
-                         fmt::format("unexpected {} in a number; heights must be integers", describe(row[j])));
+        throw InputError(
+            source, line, static_cast<int64_t>(j) + 1,
+            fmt::format("unexpected {} in a number; heights must be integers", describe(row[j])));
       values.push_back(static_cast<int32_t>(value));
       ++count;
       i = j;
@@ -65,11 +73,13 @@ HeightMap parse_structure(std::string_view text, const std::string& source) {
         cols = count;
         first_row_line = line;
         if (cols > limits::kMaxInputSide)
-          throw InputError(source, line, 0,
-                           fmt::format("{} columns, above the limit of {}", cols, limits::kMaxInputSide));
+          throw InputError(
+              source, line, 0,
+              fmt::format("{} columns, above the limit of {}", cols, limits::kMaxInputSide));
       } else if (count != cols) {
         throw InputError(source, line, 0,
-                         fmt::format("row has {} values, but the row on line {} has {}", count, first_row_line, cols));
+                         fmt::format("row has {} values, but the row on line {} has {}", count,
+                                     first_row_line, cols));
       }
       if (++rows > limits::kMaxInputSide)
         throw InputError(source, line, 0, fmt::format("more than {} rows", limits::kMaxInputSide));

@@ -36,7 +36,8 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target) 
       for (int32_t k : kids) len = std::max(len, m.length_[k]);
       for (int32_t i = 1; i < len; ++i) {  // step 4, with 0-based i = paper's i - 1
         const bool even = (i + 1) % 2 == 0;
-        int32_t g = even ? std::numeric_limits<int32_t>::min() : std::numeric_limits<int32_t>::max();
+        int32_t g =
+            even ? std::numeric_limits<int32_t>::min() : std::numeric_limits<int32_t>::max();
         for (int32_t k : kids) {
           if (m.length_[k] <= i) continue;
           const int32_t v = m.pool_[static_cast<size_t>(m.offset_[k] + i)];
@@ -46,11 +47,15 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target) 
       }
       // Step 5: make the user-specified height the last marker.
       if (len % 2 == 0) {
-        if (list.back() <= h) list.back() = h;
-        else list.push_back(h);
+        if (list.back() <= h)
+          list.back() = h;
+        else
+          list.push_back(h);
       } else {
-        if (list.back() >= h) list.back() = h;
-        else list.push_back(h);
+        if (list.back() >= h)
+          list.back() = h;
+        else
+          list.push_back(h);
       }
     }
     m.offset_[node] = static_cast<int64_t>(m.pool_.size());
@@ -61,12 +66,15 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target) 
     for (size_t k = 1; k < list.size(); ++k) {
       bool any = list[k] != list[k - 1];
       for (size_t c = 0; !any && c < kids.size(); ++c)
-        any = m.length_[kids[c]] > static_cast<int32_t>(k) && m.active(kids[c], static_cast<int32_t>(k));
+        any = m.length_[kids[c]] > static_cast<int32_t>(k) &&
+              m.active(kids[c], static_cast<int32_t>(k));
       m.active_.push_back(any ? 1 : 0);
     }
   }
   for (int32_t v : m.of(tree.root()))
-    if (v != 0) throw std::logic_error("marker lists: the reservoir needs a non-zero marker; workspace too small");
+    if (v != 0)
+      throw std::logic_error(
+          "marker lists: the reservoir needs a non-zero marker; workspace too small");
   return m;
 }
 

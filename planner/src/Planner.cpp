@@ -12,13 +12,20 @@ namespace termes::planner {
 
 std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind) {
   switch (kind) {
-    case TreeKind::Rbr: return row_by_row_tree(ws.grid, false);
-    case TreeKind::RbrLast: return row_by_row_tree(ws.grid, true);
-    case TreeKind::Cbc: return column_by_column_tree(ws.grid, false);
-    case TreeKind::CbcLast: return column_by_column_tree(ws.grid, true);
-    case TreeKind::Mst: return minimum_spanning_tree(ws);
-    case TreeKind::Rmst: return reweighted_mst(ws);
-    case TreeKind::Tbt: break;
+    case TreeKind::Rbr:
+      return row_by_row_tree(ws.grid, false);
+    case TreeKind::RbrLast:
+      return row_by_row_tree(ws.grid, true);
+    case TreeKind::Cbc:
+      return column_by_column_tree(ws.grid, false);
+    case TreeKind::CbcLast:
+      return column_by_column_tree(ws.grid, true);
+    case TreeKind::Mst:
+      return minimum_spanning_tree(ws);
+    case TreeKind::Rmst:
+      return reweighted_mst(ws);
+    case TreeKind::Tbt:
+      break;
   }
   throw std::invalid_argument("build_tree: tbt is not a single spanning tree");
 }
@@ -36,9 +43,9 @@ Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string 
 
 Plan make_plan(const HeightMap& input, const PlannerOptions& options) {
   const Workspace ws = compute_workspace(input);
-  Plan plan = options.tree == TreeKind::Tbt
-                  ? tower_by_tower(ws)
-                  : plan_on_tree(ws, build_tree(ws, options.tree), std::string(tree_name(options.tree)));
+  Plan plan = options.tree == TreeKind::Tbt ? tower_by_tower(ws)
+                                            : plan_on_tree(ws, build_tree(ws, options.tree),
+                                                           std::string(tree_name(options.tree)));
   plan.input = ws.input;
   plan.workspace = ws.grid;
   plan.row_offset = ws.row_offset;

@@ -9,7 +9,8 @@ RootedTree::RootedTree(std::vector<int32_t> parent) : parent_(std::move(parent))
   child_begin_.assign(static_cast<size_t>(n) + 2, 0);
   for (int32_t c = 0; c < n; ++c) {
     const int32_t p = parent_[c];
-    if (p < kReservoir || p >= n || p == c) throw std::invalid_argument("parent array: entry out of range");
+    if (p < kReservoir || p >= n || p == c)
+      throw std::invalid_argument("parent array: entry out of range");
     ++child_begin_[(p == kReservoir ? n : p) + 1];
   }
   for (int32_t v = 0; v <= n; ++v) child_begin_[v + 1] += child_begin_[v];

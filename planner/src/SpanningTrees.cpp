@@ -16,7 +16,9 @@ using BigInt = boost::multiprecision::cpp_int;
 
 class DisjointSets {
  public:
-  explicit DisjointSets(int32_t n) : up_(static_cast<size_t>(n)) { std::iota(up_.begin(), up_.end(), 0); }
+  explicit DisjointSets(int32_t n) : up_(static_cast<size_t>(n)) {
+    std::iota(up_.begin(), up_.end(), 0);
+  }
   int32_t find(int32_t x) {
     while (up_[x] != x) x = up_[x] = up_[up_[x]];
     return x;
@@ -145,8 +147,10 @@ std::vector<int32_t> row_by_row_tree(const Grid& g, bool last) {
   for (int32_t r = 0; r < g.rows; ++r) {
     for (int32_t c = 0; c < g.cols; ++c) {
       const int32_t cell = g.index(r, c);
-      if (!last) parent[cell] = c == 0 ? kReservoir : cell - 1;
-      else parent[cell] = c == g.cols - 1 ? kReservoir : cell + 1;
+      if (!last)
+        parent[cell] = c == 0 ? kReservoir : cell - 1;
+      else
+        parent[cell] = c == g.cols - 1 ? kReservoir : cell + 1;
     }
   }
   return parent;
@@ -157,8 +161,10 @@ std::vector<int32_t> column_by_column_tree(const Grid& g, bool last) {
   for (int32_t r = 0; r < g.rows; ++r) {
     for (int32_t c = 0; c < g.cols; ++c) {
       const int32_t cell = g.index(r, c);
-      if (!last) parent[cell] = r == 0 ? kReservoir : cell - g.cols;
-      else parent[cell] = r == g.rows - 1 ? kReservoir : cell + g.cols;
+      if (!last)
+        parent[cell] = r == 0 ? kReservoir : cell - g.cols;
+      else
+        parent[cell] = r == g.rows - 1 ? kReservoir : cell + g.cols;
     }
   }
   return parent;
@@ -191,13 +197,15 @@ std::vector<long double> usefulness_factors(const Workspace& ws) {
   const std::vector<BigInt> U = scaled_usefulness(ws, D);
   std::vector<long double> out;
   out.reserve(U.size());
-  for (const BigInt& u : U) out.push_back(static_cast<long double>(u) / static_cast<long double>(D));
+  for (const BigInt& u : U)
+    out.push_back(static_cast<long double>(u) / static_cast<long double>(D));
   return out;
 }
 
 std::vector<int32_t> orient_from_reservoir(const Grid& g, const std::vector<GraphEdge>& edges) {
   const int32_t n = g.cells();
-  if (static_cast<int32_t>(edges.size()) != n) throw std::invalid_argument("tree edges: expected one per cell");
+  if (static_cast<int32_t>(edges.size()) != n)
+    throw std::invalid_argument("tree edges: expected one per cell");
   // Adjacency in CSR form; S is node n.
   std::vector<int32_t> begin(static_cast<size_t>(n) + 2, 0), adj(edges.size() * 2);
   for (const GraphEdge& e : edges) {
@@ -223,7 +231,8 @@ std::vector<int32_t> orient_from_reservoir(const Grid& g, const std::vector<Grap
       queue.push_back(w);
     }
   }
-  if (static_cast<int32_t>(queue.size()) != n + 1) throw std::invalid_argument("tree edges do not span the grid");
+  if (static_cast<int32_t>(queue.size()) != n + 1)
+    throw std::invalid_argument("tree edges do not span the grid");
   return parent;
 }
 

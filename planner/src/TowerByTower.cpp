@@ -12,7 +12,7 @@ namespace termes::planner {
 namespace {
 // Explicit routes make tbt plans grow as h^2 * distance; refuse silly sizes.
 constexpr int64_t kMaxRouteCells = int64_t{1} << 28;
-}
+}  // namespace
 
 Plan tower_by_tower(const Workspace& ws) {
   const Grid& g = ws.grid;
@@ -26,13 +26,17 @@ Plan tower_by_tower(const Workspace& ws) {
     route_cells += h * h * (g.row(cell) + h);
   }
   if (route_cells > kMaxRouteCells)
-    throw InputError("structure", fmt::format("tbt would write {} route cells, above its limit of {}; "
-                                              "use another tree", route_cells, kMaxRouteCells));
+    throw InputError("structure",
+                     fmt::format("tbt would write {} route cells, above its limit of {}; "
+                                 "use another tree",
+                                 route_cells, kMaxRouteCells));
 
   std::vector<int32_t> chain, mini_parent;
   std::vector<Action> mini_actions;
-  for (int32_t i = ws.row_offset + static_cast<int32_t>(ws.input.rows()) - 1; i >= ws.row_offset; --i) {
-    for (int32_t j = ws.col_offset + static_cast<int32_t>(ws.input.cols()) - 1; j >= ws.col_offset; --j) {
+  for (int32_t i = ws.row_offset + static_cast<int32_t>(ws.input.rows()) - 1; i >= ws.row_offset;
+       --i) {
+    for (int32_t j = ws.col_offset + static_cast<int32_t>(ws.input.cols()) - 1; j >= ws.col_offset;
+         --j) {
       const int32_t h = ws.height(g.index(i, j));
       if (h == 0) continue;
       chain.clear();
@@ -51,7 +55,8 @@ Plan tower_by_tower(const Workspace& ws) {
       mini_actions.clear();
       generate_actions(tree, build_marker_lists(tree, mini), mini_actions);
       for (const Action& a : mini_actions)
-        plan.add_routed(a.op, chain[a.cell], std::span<const int32_t>(chain.data(), static_cast<size_t>(a.cell)));
+        plan.add_routed(a.op, chain[a.cell],
+                        std::span<const int32_t>(chain.data(), static_cast<size_t>(a.cell)));
     }
   }
   return plan;

@@ -5,19 +5,26 @@
 namespace termes::planner {
 
 namespace {
-constexpr std::array kKinds = {TreeKind::Tbt, TreeKind::Rbr, TreeKind::RbrLast, TreeKind::Cbc,
+constexpr std::array kKinds = {TreeKind::Tbt,     TreeKind::Rbr, TreeKind::RbrLast, TreeKind::Cbc,
                                TreeKind::CbcLast, TreeKind::Mst, TreeKind::Rmst};
 }
 
 std::string_view tree_name(TreeKind kind) {
   switch (kind) {
-    case TreeKind::Rbr: return "rbr";
-    case TreeKind::RbrLast: return "rbr-last";
-    case TreeKind::Cbc: return "cbc";
-    case TreeKind::CbcLast: return "cbc-last";
-    case TreeKind::Tbt: return "tbt";
-    case TreeKind::Mst: return "mst";
-    case TreeKind::Rmst: return "rmst";
+    case TreeKind::Rbr:
+      return "rbr";
+    case TreeKind::RbrLast:
+      return "rbr-last";
+    case TreeKind::Cbc:
+      return "cbc";
+    case TreeKind::CbcLast:
+      return "cbc-last";
+    case TreeKind::Tbt:
+      return "tbt";
+    case TreeKind::Mst:
+      return "mst";
+    case TreeKind::Rmst:
+      return "rmst";
   }
   return "?";
 }

@@ -24,8 +24,9 @@ Workspace compute_workspace(const HeightMap& input) {
   }
   const int64_t rows = bottom - top + 1, cols = right - left + 1;
   if (rows * cols > limits::kMaxWorkspaceCells)
-    throw InputError("structure", fmt::format("the workspace would be {}x{} cells, above the limit of {}",
-                                              rows, cols, limits::kMaxWorkspaceCells));
+    throw InputError("structure",
+                     fmt::format("the workspace would be {}x{} cells, above the limit of {}", rows,
+                                 cols, limits::kMaxWorkspaceCells));
   Workspace ws;
   ws.grid = Grid{static_cast<int32_t>(rows), static_cast<int32_t>(cols)};
   ws.row_offset = static_cast<int32_t>(-top);

@@ -10,19 +10,34 @@ namespace termes::sim {
 
 std::string_view rule_name(PlanRule rule) {
   switch (rule) {
-    case PlanRule::ParentNotAdjacent: return "parent-not-adjacent";
-    case PlanRule::ReservoirNotBoundary: return "reservoir-parent-not-boundary";
-    case PlanRule::ParentCycle: return "parent-cycle";
-    case PlanRule::RouteStartNotBoundary: return "route-start-not-boundary";
-    case PlanRule::RouteEntryTooHigh: return "route-entry-too-high";
-    case PlanRule::RouteStepNotAdjacent: return "route-step-not-adjacent";
-    case PlanRule::RouteStepTooSteep: return "route-step-too-steep";
-    case PlanRule::StandNotAdjacent: return "stand-not-adjacent";
-    case PlanRule::AddHeightMismatch: return "add-height-mismatch";
-    case PlanRule::RemoveHeightMismatch: return "remove-height-mismatch";
-    case PlanRule::RemoveFromGround: return "remove-from-ground";
-    case PlanRule::Unreachable: return "unreachable";
-    case PlanRule::FinalHeightMismatch: return "final-height-mismatch";
+    case PlanRule::Malformed:
+      return "malformed";
+    case PlanRule::ParentNotAdjacent:
+      return "parent-not-adjacent";
+    case PlanRule::ReservoirNotBoundary:
+      return "reservoir-parent-not-boundary";
+    case PlanRule::ParentCycle:
+      return "parent-cycle";
+    case PlanRule::RouteStartNotBoundary:
+      return "route-start-not-boundary";
+    case PlanRule::RouteEntryTooHigh:
+      return "route-entry-too-high";
+    case PlanRule::RouteStepNotAdjacent:
+      return "route-step-not-adjacent";
+    case PlanRule::RouteStepTooSteep:
+      return "route-step-too-steep";
+    case PlanRule::StandNotAdjacent:
+      return "stand-not-adjacent";
+    case PlanRule::AddHeightMismatch:
+      return "add-height-mismatch";
+    case PlanRule::RemoveHeightMismatch:
+      return "remove-height-mismatch";
+    case PlanRule::RemoveFromGround:
+      return "remove-from-ground";
+    case PlanRule::Unreachable:
+      return "unreachable";
+    case PlanRule::FinalHeightMismatch:
+      return "final-height-mismatch";
   }
   return "?";
 }
@@ -64,7 +79,11 @@ class RangeCounter {
 class Replay {
  public:
   Replay(const Plan& plan, const PlanCheckOptions& options)
-      : plan_(plan), g_(plan.workspace), heights_(plan.start()), h_(heights_.data()), counter_(g_.cells()) {
+      : plan_(plan),
+        g_(plan.workspace),
+        heights_(plan.start()),
+        h_(heights_.data()),
+        counter_(g_.cells()) {
     const auto budget = static_cast<double>(g_.cells()) * static_cast<double>(plan.actions.size());
     using R = PlanCheckOptions::Reachability;
     bfs_ = options.reachability == R::Always ||
@@ -74,6 +93,10 @@ class Replay {
   PlanCheckResult run() {
     PlanCheckResult result;
     result.reachability_checked = bfs_;
+    if (auto v = check_shape()) {
+      result.violation = std::move(v);
+      return result;
+    }
     if (auto v = check_parents()) {
       result.violation = std::move(v);
       return result;
@@ -89,9 +112,10 @@ class Replay {
     const HeightMap target = plan_.target();
     for (int32_t cell = 0; cell < g_.cells(); ++cell) {
       if (h_[cell] != target.data()[cell]) {
-        result.violation = PlanViolation{
-            static_cast<int64_t>(plan_.actions.size()), PlanRule::FinalHeightMismatch,
-            fmt::format("{} ends at height {}, the structure needs {}", where(cell), h_[cell], target.data()[cell])};
+        result.violation =
+            PlanViolation{static_cast<int64_t>(plan_.actions.size()), PlanRule::FinalHeightMismatch,
+                          fmt::format("{} ends at height {}, the structure needs {}", where(cell),
+                                      h_[cell], target.data()[cell])};
         return result;
       }
     }
@@ -99,10 +123,42 @@ class Replay {
   }
 
  private:
-  std::string where(int32_t cell) const { return fmt::format("({}, {})", g_.row(cell), g_.col(cell)); }
+  std::string where(int32_t cell) const {
+    return fmt::format("({}, {})", g_.row(cell), g_.col(cell));
+  }
 
   std::optional<PlanViolation> fail(PlanRule rule, std::string detail) const {
     return PlanViolation{-1, rule, std::move(detail)};
+  }
+
+  // Plans built in code skip parse_plan's validation; never index out of range.
+  std::optional<PlanViolation> check_shape() const {
+    const int32_t n = g_.cells();
+    if (g_.rows <= 0 || g_.cols <= 0) return fail(PlanRule::Malformed, "empty workspace");
+    if (static_cast<int64_t>(plan_.parent.size()) != n)
+      return fail(PlanRule::Malformed,
+                  fmt::format("{} parent entries for {} cells", plan_.parent.size(), n));
+    if (heights_.rows() != g_.rows || heights_.cols() != g_.cols)
+      return fail(PlanRule::Malformed, "the initial heights do not match the workspace");
+    if (plan_.row_offset < 0 || plan_.col_offset < 0 ||
+        plan_.row_offset + plan_.input.rows() > g_.rows ||
+        plan_.col_offset + plan_.input.cols() > g_.cols)
+      return fail(PlanRule::Malformed, "the input does not fit the workspace at its offsets");
+    for (size_t i = 0; i < plan_.actions.size(); ++i) {
+      const Action& a = plan_.actions[i];
+      auto bad = [&](const std::string& what) {
+        return PlanViolation{static_cast<int64_t>(i), PlanRule::Malformed, what};
+      };
+      if (a.cell < 0 || a.cell >= n) return bad("target cell outside the workspace");
+      if (!a.has_route()) continue;
+      if (a.route_length < 0 ||
+          static_cast<size_t>(a.route_offset) + static_cast<size_t>(a.route_length) >
+              plan_.route_cells.size())
+        return bad("route outside the route pool");
+      for (int32_t c : plan_.route(a))
+        if (c < 0 || c >= n) return bad("route cell outside the workspace");
+    }
+    return std::nullopt;
   }
 
   std::optional<PlanViolation> check_parents() {
@@ -113,7 +169,8 @@ class Replay {
         if (!g_.is_boundary(cell))
           return fail(PlanRule::ReservoirNotBoundary, fmt::format("{} hangs off S", where(cell)));
       } else if (p < 0 || p >= g_.cells() || !g_.adjacent(cell, p)) {
-        return fail(PlanRule::ParentNotAdjacent, fmt::format("parent of {} is not a neighbour", where(cell)));
+        return fail(PlanRule::ParentNotAdjacent,
+                    fmt::format("parent of {} is not a neighbour", where(cell)));
       }
     }
     // Children in CSR form, then an Euler tour from S; cells it misses are on cycles.
@@ -140,13 +197,15 @@ class Replay {
       }
     }
     for (int32_t c = 0; c < n; ++c)
-      if (tin_[c] < 0) return fail(PlanRule::ParentCycle, fmt::format("{} never reaches S", where(c)));
+      if (tin_[c] < 0)
+        return fail(PlanRule::ParentCycle, fmt::format("{} never reaches S", where(c)));
     return std::nullopt;
   }
 
   bool edge_bad(int32_t cell) const {
     const int32_t p = plan_.parent[cell];
-    return p == kOutside ? !WorldRules::can_enter(h_[cell]) : !WorldRules::can_step(h_[cell], h_[p]);
+    return p == kOutside ? !WorldRules::can_enter(h_[cell])
+                         : !WorldRules::can_step(h_[cell], h_[p]);
   }
 
   void build_route_index() {
@@ -173,8 +232,9 @@ class Replay {
         return fail(PlanRule::RouteEntryTooHigh,
                     fmt::format("tree route enters at {} of height {}", where(v), h_[v]));
       if (p != kOutside && !WorldRules::can_step(h_[p], h_[v]))
-        return fail(PlanRule::RouteStepTooSteep, fmt::format("tree route steps from {} (height {}) to {} (height {})",
-                                                             where(p), h_[p], where(v), h_[v]));
+        return fail(PlanRule::RouteStepTooSteep,
+                    fmt::format("tree route steps from {} (height {}) to {} (height {})", where(p),
+                                h_[p], where(v), h_[v]));
     }
     return std::nullopt;  // unreachable: the counter said a bad edge exists
   }
@@ -182,16 +242,20 @@ class Replay {
   std::optional<PlanViolation> walk_explicit_route(std::span<const int32_t> route) const {
     if (route.empty()) return std::nullopt;
     if (!g_.is_boundary(route[0]))
-      return fail(PlanRule::RouteStartNotBoundary, fmt::format("route starts at {}", where(route[0])));
+      return fail(PlanRule::RouteStartNotBoundary,
+                  fmt::format("route starts at {}", where(route[0])));
     if (!WorldRules::can_enter(h_[route[0]]))
-      return fail(PlanRule::RouteEntryTooHigh, fmt::format("route enters at {} of height {}", where(route[0]), h_[route[0]]));
+      return fail(PlanRule::RouteEntryTooHigh,
+                  fmt::format("route enters at {} of height {}", where(route[0]), h_[route[0]]));
     for (size_t k = 1; k < route.size(); ++k) {
       const int32_t a = route[k - 1], b = route[k];
       if (!g_.adjacent(a, b))
-        return fail(PlanRule::RouteStepNotAdjacent, fmt::format("route step {} -> {}", where(a), where(b)));
+        return fail(PlanRule::RouteStepNotAdjacent,
+                    fmt::format("route step {} -> {}", where(a), where(b)));
       if (!WorldRules::can_step(h_[a], h_[b]))
         return fail(PlanRule::RouteStepTooSteep,
-                    fmt::format("route steps from {} (height {}) to {} (height {})", where(a), h_[a], where(b), h_[b]));
+                    fmt::format("route steps from {} (height {}) to {} (height {})", where(a),
+                                h_[a], where(b), h_[b]));
     }
     return std::nullopt;
   }
@@ -212,10 +276,12 @@ class Replay {
     }
     if (stand == kOutside ? !g_.is_boundary(x) : !g_.adjacent(stand, x))
       return fail(PlanRule::StandNotAdjacent,
-                  fmt::format("{} at {} from {}", op, where(x), stand == kOutside ? "outside" : where(stand)));
+                  fmt::format("{} at {} from {}", op, where(x),
+                              stand == kOutside ? "outside" : where(stand)));
     const int32_t hs = stand == kOutside ? 0 : h_[stand];
     if (a.op == Op::Add && !WorldRules::can_add(hs, h_[x]))
-      return fail(PlanRule::AddHeightMismatch, fmt::format("+ at {} (height {}) from height {}", where(x), h_[x], hs));
+      return fail(PlanRule::AddHeightMismatch,
+                  fmt::format("+ at {} (height {}) from height {}", where(x), h_[x], hs));
     if (a.op == Op::Remove && !WorldRules::can_remove(hs, h_[x]))
       return fail(PlanRule::RemoveHeightMismatch,
                   fmt::format("- at {} (height {}) from height {}", where(x), h_[x], hs));

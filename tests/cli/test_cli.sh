@@ -1,1 +1,209 @@
-echo placeholder
+#!/usr/bin/env bash
+# End-to-end tests of the termes command line: exit codes, messages, files.
+# Usage: test_cli.sh TERMES_BINARY DATA_DIR
+set -u
+
+if [ $# -ne 2 ]; then
+  echo "usage: $0 TERMES_BINARY DATA_DIR" >&2
+  exit 2
+fi
+TERMES=$1
+DATA=$2
+GIZA="$DATA/giza.txt"
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/termes_cli.XXXXXX") || exit 2
+trap 'rm -rf "$TMP"' EXIT
+
+passed=0
+failed=0
+pass() { passed=$((passed + 1)); echo "PASS: $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL: $1"; }
+# check NAME COMMAND...: passes if the command succeeds.
+check() {
+  local name=$1
+  shift
+  if "$@"; then pass "$name"; else fail "$name"; fi
+}
+
+# run ARGS...: runs termes with stdout, stderr and exit status captured in
+# $TMP/out, $TMP/err and $rc.
+rc=0
+run() {
+  "$TERMES" "$@" >"$TMP/out" 2>"$TMP/err"
+  rc=$?
+}
+
+# expect_bad_input NAME ARGS... -- EXPECTED_SUBSTRING: exit 2, exactly one
+# line on stderr that contains EXPECTED_SUBSTRING, nothing on stdout.
+expect_bad_input() {
+  local name=$1
+  shift
+  local args=()
+  while [ "$1" != "--" ]; do args+=("$1"); shift; done
+  local want=$2
+  run "${args[@]}"
+  local lines
+  lines=$(wc -l <"$TMP/err")
+  if [ "$rc" -eq 2 ] && [ "$lines" -eq 1 ] && grep -qF -- "$want" "$TMP/err" && [ ! -s "$TMP/out" ]; then
+    pass "$name"
+  else
+    fail "$name (exit $rc, $lines stderr lines: $(head -c 300 "$TMP/err"))"
+  fi
+}
+
+# --- plan with every tree ----------------------------------------------------
+for tree in tbt rbr rbr-last cbc cbc-last mst rmst; do
+  run plan "$GIZA" --tree "$tree"
+  if [ "$rc" -eq 0 ] && grep -q '^tree=' "$TMP/out" && grep -q 'operations=' "$TMP/out"; then
+    pass "plan giza --tree $tree"
+  else
+    fail "plan giza --tree $tree (exit $rc: $(head -c 300 "$TMP/err"))"
+  fi
+  if [ "$rc" -eq 0 ] && grep -q "^tree=$tree " "$TMP/out"; then
+    pass "plan giza --tree $tree names its tree"
+  else
+    fail "plan giza --tree $tree names its tree"
+  fi
+done
+
+for tree in rbr mst rmst; do
+  run plan "$GIZA" --tree "$tree"
+  if [ "$rc" -eq 0 ] && grep -qE '(^| )operations=680( |$)' "$TMP/out"; then
+    pass "giza under $tree takes 680 operations"
+  else
+    fail "giza under $tree takes 680 operations ($(cat "$TMP/out"))"
+  fi
+done
+
+run plan "$GIZA"
+check "plan uses a default tree" [ "$rc" -eq 0 ]
+
+# --- plan -o, then check ------------------------------------------------------
+for tree in rbr tbt rmst; do
+  PLAN="$TMP/giza_$tree.json"
+  run plan "$GIZA" --tree "$tree" -o "$PLAN"
+  check "plan -o writes a $tree plan file" [ "$rc" -eq 0 -a -s "$PLAN" ]
+  check "the $tree plan file has the format tag" grep -q '"format":"termes-plan/1"' "$PLAN"
+  run check "$PLAN"
+  if [ "$rc" -eq 0 ] && grep -q '^legal:' "$TMP/out"; then
+    pass "check accepts the $tree plan"
+  else
+    fail "check accepts the $tree plan (exit $rc: $(cat "$TMP/out" "$TMP/err"))"
+  fi
+done
+
+PLAN="$TMP/giza_rbr.json"
+for mode in always never auto; do
+  run check "$PLAN" --reachability "$mode"
+  check "check --reachability $mode accepts a legal plan" [ "$rc" -eq 0 ]
+done
+run check "$PLAN" --reachability always
+check "check --reachability always reports it checked" grep -q 'reachability=checked' "$TMP/out"
+run check "$PLAN" --reachability never
+check "check --reachability never reports it skipped" grep -q 'reachability=skipped' "$TMP/out"
+
+run plan "$GIZA" --tree rbr -o - -q
+check "plan -o - writes the JSON to stdout" grep -q '"format":"termes-plan/1"' "$TMP/out"
+"$TERMES" plan "$GIZA" --tree rbr -o - -q | "$TERMES" check - >"$TMP/out" 2>"$TMP/err"
+rc=$?
+check "check - reads a plan from stdin" [ "$rc" -eq 0 ]
+
+# --- a tampered plan ------------------------------------------------------------
+# Delete the first action line and fix the stats to match, so the file is still
+# valid JSON that the reader accepts; but the block it placed is now missing,
+# so the plan is illegal: check must exit 1, not 2.
+TAMPERED="$TMP/tampered.json"
+first=$(grep -n -A1 '^"actions":\[$' "$PLAN" | sed -n '2p')
+line=${first%%-*}
+action=${first#*-}
+adds=$(sed -n 's/.*"stats":{"adds":\([0-9]*\),.*/\1/p' "$PLAN")
+removes=$(sed -n 's/.*"removes":\([0-9]*\),.*/\1/p' "$PLAN")
+ops=$(sed -n 's/.*"operations":\([0-9]*\),.*/\1/p' "$PLAN")
+case "$action" in
+  '["+"'*) adds=$((adds - 1)) ;;
+  *) removes=$((removes - 1)) ;;
+esac
+sed -e "${line}d" \
+    -e "s/\"stats\":{\"adds\":[0-9]*,\"removes\":[0-9]*,\"operations\":[0-9]*,/\"stats\":{\"adds\":$adds,\"removes\":$removes,\"operations\":$((ops - 1)),/" \
+    "$PLAN" >"$TAMPERED"
+check "the tampered plan is one line shorter" [ "$(wc -l <"$TAMPERED")" -eq $(($(wc -l <"$PLAN") - 1)) ]
+run check "$TAMPERED"
+if [ "$rc" -eq 1 ] && grep -q '^illegal' "$TMP/out"; then
+  pass "check rejects a tampered plan with exit 1"
+else
+  fail "check rejects a tampered plan with exit 1 (exit $rc: $(cat "$TMP/out" "$TMP/err"))"
+fi
+run check "$TAMPERED" --reachability always
+check "check --reachability always rejects the tampered plan" [ "$rc" -eq 1 ]
+
+# Deleting an action without fixing the stats is a malformed file: exit 2.
+sed -e "${line}d" "$PLAN" >"$TMP/bad_stats.json"
+expect_bad_input "check of a plan whose stats disagree" check "$TMP/bad_stats.json" -- "bad_stats.json: stats."
+expect_bad_input "check of a missing plan file" check "$TMP/no_such_plan.json" -- "$TMP/no_such_plan.json"
+head -c 500 "$PLAN" >"$TMP/truncated.json"
+expect_bad_input "check of a truncated plan" check "$TMP/truncated.json" -- "$TMP/truncated.json"
+
+# --- bad structure files ------------------------------------------------------
+expect_bad_input "missing structure file" plan "$TMP/no_such_file.txt" -- "$TMP/no_such_file.txt"
+printf '1 2\n3 -4\n' >"$TMP/negative.txt"
+expect_bad_input "negative height" plan "$TMP/negative.txt" -- "$TMP/negative.txt:2:3"
+printf '1 2 3\n4 5\n' >"$TMP/ragged.txt"
+expect_bad_input "ragged rows" plan "$TMP/ragged.txt" -- "$TMP/ragged.txt:2"
+printf '\000\377\001' >"$TMP/garbage.bin"
+expect_bad_input "binary garbage" plan "$TMP/garbage.bin" -- "$TMP/garbage.bin:1:1"
+printf '1.5\n' >"$TMP/fraction.txt"
+expect_bad_input "non-integer height" plan "$TMP/fraction.txt" -- "$TMP/fraction.txt:1:2"
+printf '# nothing here\n\n' >"$TMP/empty.txt"
+expect_bad_input "empty matrix" plan "$TMP/empty.txt" -- "$TMP/empty.txt"
+printf '1 1001\n' >"$TMP/tall.txt"
+expect_bad_input "height above the limit" plan "$TMP/tall.txt" -- "$TMP/tall.txt:1:3"
+expect_bad_input "unknown --tree" plan "$GIZA" --tree no-such-tree -- "--tree"
+run plan "$GIZA" --tree no-such-tree
+check "unknown --tree names the bad value" grep -q 'no-such-tree' "$TMP/err"
+
+# --- stdin --------------------------------------------------------------------
+"$TERMES" plan - --tree rbr <"$GIZA" >"$TMP/out" 2>"$TMP/err"
+rc=$?
+if [ "$rc" -eq 0 ] && grep -q 'operations=680' "$TMP/out"; then
+  pass "plan - reads the structure from stdin"
+else
+  fail "plan - reads the structure from stdin (exit $rc)"
+fi
+printf '1 -2\n' | "$TERMES" plan - >"$TMP/out" 2>"$TMP/err"
+rc=$?
+if [ "$rc" -eq 2 ] && grep -q '<stdin>:1:3' "$TMP/err"; then
+  pass "bad input on stdin is named <stdin>"
+else
+  fail "bad input on stdin is named <stdin> (exit $rc: $(cat "$TMP/err"))"
+fi
+
+# --- help -----------------------------------------------------------------------
+for sub in plan check bench generate; do
+  run "$sub" --help
+  if [ "$rc" -eq 0 ] && grep -q 'Usage' "$TMP/out"; then
+    pass "$sub --help"
+  else
+    fail "$sub --help (exit $rc)"
+  fi
+done
+run --help
+check "--help" [ "$rc" -eq 0 ]
+
+# --- generate -------------------------------------------------------------------
+run generate --rows 5 --cols 4 --seed 3
+if [ "$rc" -eq 0 ] && [ "$(wc -l <"$TMP/out")" -eq 5 ] &&
+   awk 'NF != 4 { bad = 1 } { for (i = 1; i <= NF; i++) if ($i !~ /^[0-9]+$/) bad = 1 } END { exit bad }' "$TMP/out"; then
+  pass "generate --rows 5 --cols 4 writes 5 lines of 4 numbers"
+else
+  fail "generate --rows 5 --cols 4 writes 5 lines of 4 numbers (exit $rc)"
+fi
+cp "$TMP/out" "$TMP/gen1.txt"
+run generate --rows 5 --cols 4 --seed 3
+check "generate is reproducible for a seed" cmp -s "$TMP/out" "$TMP/gen1.txt"
+run generate --rows 5 --cols 4 --seed 3 -o "$TMP/gen2.txt"
+check "generate -o writes the same structure to a file" cmp -s "$TMP/gen1.txt" "$TMP/gen2.txt"
+run plan "$TMP/gen2.txt"
+check "a generated structure can be planned" [ "$rc" -eq 0 ]
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -27,16 +27,16 @@ struct Action {
 /// A single-robot construction plan: the contents of a `termes-plan/1` file.
 /// All cells are linear workspace indices (see Grid).
 struct Plan {
-  std::string tree;                 ///< name of the strategy that made it
-  HeightMap input;                  ///< the user's structure, A x B
-  Grid workspace;                   ///< L x W
-  int32_t row_offset = 0;           ///< input (i, j) is workspace (i + row_offset, j + col_offset)
+  std::string tree;        ///< name of the strategy that made it
+  HeightMap input;         ///< the user's structure, A x B
+  Grid workspace;          ///< L x W
+  int32_t row_offset = 0;  ///< input (i, j) is workspace (i + row_offset, j + col_offset)
   int32_t col_offset = 0;
-  std::vector<int32_t> parent;      ///< per workspace cell; kReservoir = S
-  std::optional<HeightMap> initial; ///< start state in workspace coordinates; empty if absent
+  std::vector<int32_t> parent;       ///< per workspace cell; kReservoir = S
+  std::optional<HeightMap> initial;  ///< start state in workspace coordinates; empty if absent
   std::vector<Action> actions;
-  std::vector<int32_t> route_cells; ///< pool that explicit routes index into
-  int64_t lower_bound = 0;          ///< best known lower bound on operations
+  std::vector<int32_t> route_cells;  ///< pool that explicit routes index into
+  int64_t lower_bound = 0;           ///< best known lower bound on operations
 
   int64_t adds() const;
   int64_t removes() const;

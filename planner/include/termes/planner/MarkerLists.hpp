@@ -20,7 +20,9 @@ class MarkerLists {
   /// True if some node in the subtree of `node` changes height in interval
   /// k (1-based; requires length(node) > k). Lets plan generation skip
   /// subtrees with nothing to do in a phase.
-  bool active(int32_t node, int32_t k) const { return active_[static_cast<size_t>(offset_[node] + k)] != 0; }
+  bool active(int32_t node, int32_t k) const {
+    return active_[static_cast<size_t>(offset_[node] + k)] != 0;
+  }
   /// Sum over nodes of the total variation of their lists; equal to the
   /// number of operations of the plan Algorithm 4 generates.
   int64_t total_variation() const;

@@ -25,7 +25,8 @@ class RootedTree {
   const std::vector<int32_t>& parent() const { return parent_; }
   /// Children of a node, in ascending cell order.
   std::span<const int32_t> children(int32_t node) const {
-    return {child_.data() + child_begin_[node], static_cast<size_t>(child_begin_[node + 1] - child_begin_[node])};
+    return {child_.data() + child_begin_[node],
+            static_cast<size_t>(child_begin_[node + 1] - child_begin_[node])};
   }
   /// Every node, parents before children, starting with S.
   const std::vector<int32_t>& bfs_order() const { return order_; }

@@ -11,8 +11,8 @@ struct Workspace {
   Grid grid;
   int32_t row_offset = 0;  ///< input (i, j) is workspace (i + row_offset, j + col_offset)
   int32_t col_offset = 0;
-  HeightMap input;         ///< the user's structure
-  HeightMap target;        ///< the input embedded in the workspace
+  HeightMap input;   ///< the user's structure
+  HeightMap target;  ///< the input embedded in the workspace
 
   int32_t cells() const { return grid.cells(); }
   int32_t height(int32_t cell) const { return target.data()[cell]; }

@@ -10,18 +10,19 @@ namespace termes::sim {
 
 /// The rules a single-robot plan can break. Each has a stable name.
 enum class PlanRule {
-  ParentNotAdjacent,    ///< a parent entry is not a 4-neighbour
-  ReservoirNotBoundary, ///< a cell hangs off S but is not on the boundary
-  ParentCycle,          ///< the parent array does not lead every cell to S
+  Malformed,             ///< sizes or cells out of range (parse_plan rejects these first)
+  ParentNotAdjacent,     ///< a parent entry is not a 4-neighbour
+  ReservoirNotBoundary,  ///< a cell hangs off S but is not on the boundary
+  ParentCycle,           ///< the parent array does not lead every cell to S
   RouteStartNotBoundary,
-  RouteEntryTooHigh,    ///< the first cell is higher than a robot can step from the ground
+  RouteEntryTooHigh,  ///< the first cell is higher than a robot can step from the ground
   RouteStepNotAdjacent,
-  RouteStepTooSteep,    ///< a step changes height by more than one block
-  StandNotAdjacent,     ///< the standing cell is not next to the target
-  AddHeightMismatch,    ///< adding needs the robot level with the target
-  RemoveHeightMismatch, ///< removing needs the robot one below the target
+  RouteStepTooSteep,     ///< a step changes height by more than one block
+  StandNotAdjacent,      ///< the standing cell is not next to the target
+  AddHeightMismatch,     ///< adding needs the robot level with the target
+  RemoveHeightMismatch,  ///< removing needs the robot one below the target
   RemoveFromGround,
-  Unreachable,          ///< breadth-first search cannot reach the standing cell
+  Unreachable,  ///< breadth-first search cannot reach the standing cell
   FinalHeightMismatch,
 };
 

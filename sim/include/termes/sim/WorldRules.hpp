@@ -19,7 +19,9 @@ struct WorldRules {
   }
   static bool can_enter(int32_t boundary_height) { return boundary_height <= kMaxEntryHeight; }
   /// A block goes onto a neighbour level with the robot's own cell.
-  static bool can_add(int32_t stand_height, int32_t target_height) { return stand_height == target_height; }
+  static bool can_add(int32_t stand_height, int32_t target_height) {
+    return stand_height == target_height;
+  }
   /// A block comes off a neighbour one above the robot's own cell.
   static bool can_remove(int32_t stand_height, int32_t target_height) {
     return target_height >= 1 && stand_height == target_height - 1;
