@@ -16,7 +16,9 @@ option(TERMES_BUILD_BENCH "Build the Google Benchmark executables" ON)
 
 add_library(termes_warnings INTERFACE)
 target_compile_options(termes_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
+  # Options structs are aggregates with defaults; leaving members out is the point.
+  -Wno-missing-field-initializers)
 if(TERMES_WERROR)
   target_compile_options(termes_warnings INTERFACE -Werror)
 endif()

@@ -58,7 +58,7 @@ int run_plan(const PlanArgs& args) {
                      fmt::format("unknown tree \"{}\"; choose one of {}", args.tree, tree_names()));
   const HeightMap input = read_structure(args.input);
   const auto t0 = std::chrono::steady_clock::now();
-  const Plan plan = planner::make_plan(input, {*kind});
+  const Plan plan = planner::make_plan(input, {.tree = *kind});
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::string checked = "no";

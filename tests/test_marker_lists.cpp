@@ -51,7 +51,7 @@ TEST(MarkerLists, HandWorked3x3) {
   parent[g.index(1, 2)] = g.index(1, 1);
   parent[g.index(2, 2)] = g.index(1, 2);
   const RootedTree tree(parent);
-  const MarkerLists m = build_marker_lists(tree, h);
+  const MarkerLists m = build_marker_lists(tree, h, {InnerLoop::Paper});
   using V = std::vector<int32_t>;
   EXPECT_EQ(list_of(m, g.index(0, 2)), (V{0, 0}));
   EXPECT_EQ(list_of(m, g.index(2, 1)), (V{0, 0}));
@@ -94,7 +94,7 @@ TEST(MarkerLists, LoneTowerCostsHSquaredUnderRbr) {
   for (int32_t h = 0; h <= 12; ++h) {
     HeightMap one(1, 1);
     one(0, 0) = h;
-    const Plan plan = make_plan(one, {TreeKind::Rbr});
+    const Plan plan = make_plan(one, {TreeKind::Rbr, {InnerLoop::Paper}});
     EXPECT_EQ(plan.operations(), int64_t{h} * h) << "h = " << h;
     EXPECT_TRUE(sim::check_plan(plan).ok());
   }

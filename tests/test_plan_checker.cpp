@@ -44,7 +44,7 @@ HeightMap matrix(int rows, int cols, std::initializer_list<int32_t> values) {
 HeightMap pyramid() { return matrix(3, 3, {1, 2, 1, 2, 3, 2, 1, 2, 1}); }
 
 Plan make(TreeKind kind, const HeightMap& s = pyramid()) {
-  return termes::planner::make_plan(s, {kind});
+  return termes::planner::make_plan(s, {.tree = kind});
 }
 
 PlanCheckResult check(const Plan& plan, Reach reach = Reach::Never) {
@@ -754,7 +754,7 @@ namespace {
 TEST(PlanCheckerMalformed, WrongSizesAreReportedNotReadOutOfRange) {
   HeightMap one(1, 1);
   one(0, 0) = 2;
-  const Plan good = planner::make_plan(one, {planner::TreeKind::Rbr});
+  const Plan good = planner::make_plan(one, {.tree = planner::TreeKind::Rbr});
   {
     Plan p = good;
     p.parent.pop_back();

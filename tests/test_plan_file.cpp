@@ -77,7 +77,7 @@ TEST(PlanFile, RoundTripsEveryTreeKind) {
     for (const auto kind : termes::planner::all_tree_kinds()) {
       SCOPED_TRACE(std::string(termes::planner::tree_name(kind)) + " on a " +
                    std::to_string(s.rows()) + "x" + std::to_string(s.cols()) + " structure");
-      const Plan plan = termes::planner::make_plan(s, {kind});
+      const Plan plan = termes::planner::make_plan(s, {.tree = kind});
       ASSERT_FALSE(plan.actions.empty());
       const std::string text = termes::format_plan(plan);
       const Plan back = termes::parse_plan(text, "round-trip.json");

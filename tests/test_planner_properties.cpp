@@ -43,7 +43,7 @@ TEST_P(EveryTree, ThousandRandomInstancesGiveLegalPlansMatchingTheTotalVariation
   const auto instances = random_instances(1000);
   int index = 0;
   for (const Instance& inst : instances) {
-    const Plan plan = make_plan(inst.input, {kind});
+    const Plan plan = make_plan(inst.input, {.tree = kind});
     // The BFS reachability check costs cells x actions; run it on every
     // 25th instance, the (sufficient) route checks on all.
     sim::PlanCheckOptions options;
@@ -68,7 +68,7 @@ TEST_P(EveryTree, ThousandRandomInstancesGiveLegalPlansMatchingTheTotalVariation
     }
     const Workspace ws = compute_workspace(inst.input);
     const RootedTree tree(build_tree(ws, kind));
-    const MarkerLists lists = build_marker_lists(tree, ws.target);
+    const MarkerLists lists = build_marker_lists(tree, ws.target, PlannerOptions{}.inner);
     ASSERT_EQ(plan.operations(), lists.total_variation()) << "seed " << inst.seed;
     for (int32_t c = 0; c < ws.cells(); ++c) {
       const auto l = lists.of(c);
@@ -88,7 +88,7 @@ TEST_P(EveryTree, SelfClimbableStructuresNeedNoRamps) {
   const TreeKind kind = GetParam();
   const HeightMap giza = read_structure(std::filesystem::path(TERMES_DATA_DIR) / "giza.txt");
   EXPECT_EQ(sum_of_heights(giza), 680);
-  const Plan plan = make_plan(giza, {kind});
+  const Plan plan = make_plan(giza, {.tree = kind});
   EXPECT_TRUE(sim::check_plan(plan).ok());
   if (kind == TreeKind::Rbr || kind == TreeKind::Mst || kind == TreeKind::Rmst) {
     EXPECT_EQ(plan.operations(), 680);
@@ -111,7 +111,7 @@ TEST(KnownOptima, SmallShapes) {
   // 3x3x3 = 33, a lone tower = h^2).
   auto best = [](const HeightMap& m) {
     int64_t b = INT64_MAX;
-    for (TreeKind k : all_tree_kinds()) b = std::min(b, make_plan(m, {k}).operations());
+    for (TreeKind k : all_tree_kinds()) b = std::min(b, make_plan(m, {.tree = k}).operations());
     return b;
   };
   EXPECT_EQ(best(HeightMap::Constant(2, 2, 3)), 18);

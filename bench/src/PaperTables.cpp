@@ -38,10 +38,16 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The paper's algorithm: Algorithm 3 without phase offsets.
+planner::PlannerOptions paper(TreeKind kind) {
+  return {.tree = kind, .inner = {.mode = planner::InnerLoop::Paper}};
+}
+
 // Plans and (optionally) checks; returns the operation count or -1 if illegal.
-int64_t operations(const HeightMap& input, TreeKind kind, const BenchOptions& options,
-                   std::ostream& out) {
-  const Plan plan = planner::make_plan(input, {kind});
+int64_t operations(const HeightMap& input, const planner::PlannerOptions& planner_options,
+                   const BenchOptions& options, std::ostream& out) {
+  const TreeKind kind = planner_options.tree;
+  const Plan plan = planner::make_plan(input, planner_options);
   if (options.check) {
     const auto result = sim::check_plan(plan);
     if (!result.ok()) {
@@ -75,26 +81,30 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
   fmt::print(
       out, "Table 1: 10x10, heights uniform in 1..15, exactly p% empty cells, {} seeds per row.\n",
       kSeeds);
-  fmt::print(out, "Medians of operations; the paper's numbers in brackets.\n\n");
+  fmt::print(out, "Medians of operations with the paper's inner loop, the paper's numbers in brackets;\n"
+                  "the last column is rmst with phase offsets.\n\n");
   fmt::print(
       out,
-      "| %Empty | sum h | TBT (paper) | RBR (paper) | MST (paper) | RMST (paper) | RMST/RBR |\n");
-  fmt::print(out, "|---:|---:|---:|---:|---:|---:|---:|\n");
+      "| %Empty | sum h | TBT (paper) | RBR (paper) | MST (paper) | RMST (paper) | RMST/RBR | "
+      "RMST+offsets |\n");
+  fmt::print(out, "|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   int illegal = 0, ordered_rows = 0, ratio_rows = 0, within_25 = 0, cells_compared = 0;
   int rmst_below_mst = 0, instances = 0;
   for (const PaperRow& row : kTable1) {
     std::array<std::vector<int64_t>, 4> ops;
-    std::vector<int64_t> sums;
+    std::vector<int64_t> sums, offsets;
     for (int seed = 0; seed < kSeeds; ++seed) {
       const HeightMap input =
           random_structure(10, 10, 15, row.empty_percent / 100.0,
                            static_cast<uint64_t>(row.empty_percent * 1000 + seed));
       sums.push_back(sum_of_heights(input));
       for (size_t t = 0; t < kTable1Trees.size(); ++t) {
-        const int64_t n = operations(input, kTable1Trees[t], options, out);
+        const int64_t n = operations(input, paper(kTable1Trees[t]), options, out);
         if (n < 0) ++illegal;
         ops[t].push_back(n);
       }
+      offsets.push_back(operations(input, {.tree = TreeKind::Rmst}, options, out));
+      if (offsets.back() < 0) ++illegal;
       ++instances;
       if (ops[3].back() < ops[2].back()) ++rmst_below_mst;
     }
@@ -108,9 +118,9 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
     const double ratio = static_cast<double>(med[3]) / static_cast<double>(med[1]);
     if (med[0] > med[1] && med[1] > med[2] && med[2] > med[3]) ++ordered_rows;
     if (ratio >= 0.45 && ratio <= 0.65) ++ratio_rows;
-    fmt::print(out, "| {} | {} | {} ({}) | {} ({}) | {} ({}) | {} ({}) | {:.2f} |\n",
+    fmt::print(out, "| {} | {} | {} ({}) | {} ({}) | {} ({}) | {} ({}) | {:.2f} | {} |\n",
                row.empty_percent, median(sums), med[0], row.ops[0], med[1], row.ops[1], med[2],
-               row.ops[2], med[3], row.ops[3], ratio);
+               row.ops[2], med[3], row.ops[3], ratio, median(offsets));
   }
   fmt::print(out,
              "\nshape: tbt>rbr>mst>rmst in {}/9 rows; rmst/rbr in [0.45,0.65] in {}/9 rows; "
@@ -140,33 +150,37 @@ int run_table2(std::ostream& out, const BenchOptions& options) {
       {"stepped_pyramid.txt", "stepped pyramid", {}},
   }};
   fmt::print(out,
-             "Table 2: operations per tree; the paper's numbers in brackets (approximate models "
-             "differ).\n\n");
+             "Table 2: operations per tree with the paper's inner loop, the paper's numbers in\n"
+             "brackets (approximate models differ); then rmst and the best tree with phase "
+             "offsets.\n\n");
   fmt::print(out,
-             "| Model | Matrix | Max H | sum h | TBT | RBR | MST | RMST | best of all trees |\n");
-  fmt::print(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+             "| Model | Matrix | Max H | sum h | TBT | RBR | MST | RMST | RMST+offsets | best "
+             "tree+offsets |\n");
+  fmt::print(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   int illegal = 0;
   for (const Model& m : models) {
     const auto path = std::filesystem::path(options.data_dir) / m.file;
     const HeightMap input = read_structure(path.string());
     std::array<int64_t, 4> ops{};
     for (size_t t = 0; t < 4; ++t) {
-      ops[t] = operations(input, kTable1Trees[t], options, out);
+      ops[t] = operations(input, paper(kTable1Trees[t]), options, out);
       if (ops[t] < 0) ++illegal;
     }
+    const int64_t rmst_offsets = operations(input, {.tree = TreeKind::Rmst}, options, out);
+    if (rmst_offsets < 0) ++illegal;
     int64_t best = INT64_MAX;
     std::string best_name;
     for (TreeKind k : planner::all_tree_kinds()) {
-      const int64_t n = operations(input, k, options, out);
+      const int64_t n = operations(input, {.tree = k}, options, out);
       if (n < 0) ++illegal;
       if (n >= 0 && n < best) best = n, best_name = std::string(planner::tree_name(k));
     }
     auto cell = [&](size_t t) {
       return m.paper[t] ? fmt::format("{} ({})", ops[t], m.paper[t]) : fmt::format("{}", ops[t]);
     };
-    fmt::print(out, "| {} | {}x{} | {} | {} | {} | {} | {} | {} | {} {} |\n", m.name, input.rows(),
-               input.cols(), input.maxCoeff(), sum_of_heights(input), cell(0), cell(1), cell(2),
-               cell(3), best, best_name);
+    fmt::print(out, "| {} | {}x{} | {} | {} | {} | {} | {} | {} | {} | {} {} |\n", m.name,
+               input.rows(), input.cols(), input.maxCoeff(), sum_of_heights(input), cell(0),
+               cell(1), cell(2), cell(3), rmst_offsets, best, best_name);
   }
   fmt::print(out, "illegal plans: {}\n", illegal);
   return illegal ? 1 : 0;
@@ -180,7 +194,7 @@ int run_scale(std::ostream& out, const BenchOptions& options, const std::string&
     std::vector<double> t;
     for (int rep = 0; rep < 201; ++rep) {
       const auto t0 = Clock::now();
-      const Plan plan = planner::make_plan(input, {TreeKind::Rmst});
+      const Plan plan = planner::make_plan(input, {.tree = TreeKind::Rmst});
       t.push_back(seconds_since(t0));
       if (rep == 0 && options.check && !sim::check_plan(plan).ok()) ++illegal;
     }
@@ -193,7 +207,7 @@ int run_scale(std::ostream& out, const BenchOptions& options, const std::string&
     int64_t ops = 0;
     for (int rep = 0; rep < 5; ++rep) {
       const auto t0 = Clock::now();
-      const Plan plan = planner::make_plan(input, {TreeKind::Rmst});
+      const Plan plan = planner::make_plan(input, {.tree = TreeKind::Rmst});
       t.push_back(seconds_since(t0));
       ops = plan.operations();
     }

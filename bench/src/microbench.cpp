@@ -14,7 +14,7 @@ void BM_Plan(benchmark::State& state, TreeKind kind) {
   const termes::HeightMap input = termes::random_structure(side, side, 15, 0.5, 42);
   int64_t ops = 0;
   for (auto _ : state) {
-    const termes::Plan plan = termes::planner::make_plan(input, {kind});
+    const termes::Plan plan = termes::planner::make_plan(input, {.tree = kind});
     ops = plan.operations();
     benchmark::DoNotOptimize(ops);
   }

@@ -1,13 +1,12 @@
 #include "termes/planner/PlanGeneration.hpp"
 
-#include <utility>
-
 namespace termes::planner {
 
 namespace {
 struct EventNode {
   int32_t node;
   int32_t value;
+  int32_t k;  // the phase in the node's own frame (its parent's minus its delay)
 };
 }  // namespace
 
@@ -16,12 +15,12 @@ void generate_actions(const RootedTree& tree, const MarkerLists& lists, std::vec
   const int32_t intervals = lists.length(root) - 1;  // M of Algorithm 4
   std::vector<EventNode> stack;
   std::vector<EventNode> kids;  // S can have many children
-  for (int32_t k = 1; k <= intervals; ++k) {
-    const bool positive = k % 2 == 1;
-    if (!lists.active(root, k)) continue;
-    stack.push_back({root, 0});
+  for (int32_t phase = 1; phase <= intervals; ++phase) {
+    const bool positive = phase % 2 == 1;
+    if (!lists.active(root, phase)) continue;
+    stack.push_back({root, 0, phase});
     while (!stack.empty()) {
-      const auto [node, v] = stack.back();
+      const auto [node, v, k] = stack.back();
       stack.pop_back();
       const int32_t first = lists.of(node)[k - 1];  // interval k runs from marker k to k+1
       if (node != root) {
@@ -32,16 +31,18 @@ void generate_actions(const RootedTree& tree, const MarkerLists& lists, std::vec
       // The event-tree children of (node, v): values w of child super-nodes
       // whose supporting node is v. In a positive tree the support of w is the
       // lowest parent value >= w-1, i.e. max(first, w-1); in a negative tree
-      // the highest parent value <= w, i.e. min(first, w).
+      // the highest parent value <= w, i.e. min(first, w). A delayed child
+      // sits at 0 before its own first interval, doing nothing.
       kids.clear();
       auto take = [&](int32_t w) {
         for (int32_t c : tree.children(node)) {
+          const int32_t kc = k - lists.shift(c);
           // No k-th interval, or nothing in the subtree moves in it: an
           // inactive subtree's traversal would emit no action, so skip it.
-          if (lists.length(c) <= k || !lists.active(c, k)) continue;
+          if (kc < 1 || lists.length(c) <= kc || !lists.active(c, kc)) continue;
           const auto lc = lists.of(c);
-          const int32_t lo = std::min(lc[k - 1], lc[k]), hi = std::max(lc[k - 1], lc[k]);
-          if (w >= lo && w <= hi) kids.push_back({c, w});
+          const int32_t lo = std::min(lc[kc - 1], lc[kc]), hi = std::max(lc[kc - 1], lc[kc]);
+          if (w >= lo && w <= hi) kids.push_back({c, w, kc});
         }
       };
       if (positive) {

@@ -30,9 +30,10 @@ std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind) {
   throw std::invalid_argument("build_tree: tbt is not a single spanning tree");
 }
 
-Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name) {
+Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name,
+                  const InnerLoopOptions& inner) {
   const RootedTree tree(std::move(parent));
-  const MarkerLists lists = build_marker_lists(tree, ws.target);
+  const MarkerLists lists = build_marker_lists(tree, ws.target, inner);
   Plan plan;
   plan.tree = std::move(tree_name);
   plan.actions.reserve(static_cast<size_t>(lists.total_variation()));
@@ -45,7 +46,8 @@ Plan make_plan(const HeightMap& input, const PlannerOptions& options) {
   const Workspace ws = compute_workspace(input);
   Plan plan = options.tree == TreeKind::Tbt ? tower_by_tower(ws)
                                             : plan_on_tree(ws, build_tree(ws, options.tree),
-                                                           std::string(tree_name(options.tree)));
+                                                           std::string(tree_name(options.tree)),
+                                                           options.inner);
   plan.input = ws.input;
   plan.workspace = ws.grid;
   plan.row_offset = ws.row_offset;

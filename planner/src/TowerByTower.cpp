@@ -53,7 +53,7 @@ Plan tower_by_tower(const Workspace& ws) {
       mini(0, m - 1) = h;
       const RootedTree tree(mini_parent);
       mini_actions.clear();
-      generate_actions(tree, build_marker_lists(tree, mini), mini_actions);
+      generate_actions(tree, build_marker_lists(tree, mini, {InnerLoop::Paper}), mini_actions);
       for (const Action& a : mini_actions)
         plan.add_routed(a.op, chain[a.cell],
                         std::span<const int32_t>(chain.data(), static_cast<size_t>(a.cell)));

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "termes/core/Plan.hpp"
+#include "termes/planner/MarkerLists.hpp"
 #include "termes/planner/TreeKind.hpp"
 #include "termes/planner/Workspace.hpp"
 
@@ -12,6 +13,7 @@ namespace termes::planner {
 /// command line prints them from this struct.
 struct PlannerOptions {
   TreeKind tree = TreeKind::Rmst;
+  InnerLoopOptions inner;  ///< phase offsets by default; InnerLoop::Paper reproduces Algorithm 3
 };
 
 /// The spanning tree (parent array) a strategy picks for a workspace. Not
@@ -19,7 +21,8 @@ struct PlannerOptions {
 std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind);
 
 /// The inner loop on a given tree: marker lists, then event-tree traversal.
-Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name);
+Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name,
+                  const InnerLoopOptions& inner = {});
 
 /// Plans `input` end to end: workspace, outer-loop tree, inner loop.
 Plan make_plan(const HeightMap& input, const PlannerOptions& options = {});
