@@ -34,7 +34,7 @@ std::string tree_names() {
   std::string s;
   for (auto k : planner::all_tree_kinds())
     s += (s.empty() ? "" : ", ") + std::string(planner::tree_name(k));
-  return s;
+  return s + ", " + std::string(planner::tree_name(planner::TreeKind::Search));
 }
 
 std::string self_path(const char* argv0) {
@@ -46,9 +46,11 @@ std::string self_path(const char* argv0) {
 struct PlanArgs {
   std::string input;
   std::string tree = std::string(planner::tree_name(planner::PlannerOptions{}.tree));
+  std::string inner = "offsets";
   std::string output;
   bool no_check = false;
   bool quiet = false;
+  planner::PlannerOptions options;
 };
 
 int run_plan(const PlanArgs& args) {
@@ -57,8 +59,12 @@ int run_plan(const PlanArgs& args) {
     throw InputError("--tree",
                      fmt::format("unknown tree \"{}\"; choose one of {}", args.tree, tree_names()));
   const HeightMap input = read_structure(args.input);
+  planner::PlannerOptions options = args.options;
+  options.tree = *kind;
+  options.inner.mode = args.inner == "paper" ? planner::InnerLoop::Paper : planner::InnerLoop::PhaseOffsets;
   const auto t0 = std::chrono::steady_clock::now();
-  const Plan plan = planner::make_plan(input, {.tree = *kind});
+  planner::PlanReport report;
+  const Plan plan = planner::make_plan(input, options, &report);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::string checked = "no";
@@ -83,6 +89,11 @@ int run_plan(const PlanArgs& args) {
                "time_ms={:.3f} checked={}\n",
                plan.tree, plan.operations(), plan.adds(), plan.removes(), plan.lower_bound, ratio,
                ms, checked);
+    if (report.search)
+      fmt::print(out, "search: seed_operations={} operations={} iterations={} threads={} status={}\n",
+                 report.search->seed_cost, plan.operations(), report.search->iterations,
+                 report.search->threads,
+                 report.search->status == planner::SearchStatus::Improved ? "improved" : "no-improvement");
   }
   return 0;
 }
@@ -124,6 +135,21 @@ int main(int argc, char** argv) {
   plan->add_flag("--no-check", plan_args.no_check,
                  "Skip the independent plan checker (for huge runs)");
   plan->add_flag("-q,--quiet", plan_args.quiet, "Do not print the summary line");
+  plan->add_option("--inner", plan_args.inner, "Inner loop: offsets (phase offsets) or paper (Algorithm 3)")
+      ->check(CLI::IsMember({"offsets", "paper"}))
+      ->capture_default_str();
+  auto& search = plan_args.options.search;
+  plan->add_option("--time-limit", search.time_limit_seconds, "search: wall-clock budget in seconds")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+  plan->add_option("--iterations", search.iterations,
+                   "search: moves per thread instead of a time limit (deterministic)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40))
+      ->capture_default_str();
+  plan->add_option("--seed", search.seed, "search: random seed")->capture_default_str();
+  plan->add_option("--threads", search.threads, "search: threads (0 = one per core)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
 
   std::string check_path, reachability = "auto";
   auto* check =

@@ -125,7 +125,8 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target, 
   MarkerLists m = build(false);
   if (options.mode == InnerLoop::PhaseOffsets) {
     MarkerLists shifted = build(true);
-    if (shifted.total_variation() < m.total_variation()) m = std::move(shifted);
+    if (!options.paper_fallback || shifted.total_variation() < m.total_variation())
+      m = std::move(shifted);
   }
   for (int32_t v : m.of(tree.root()))
     if (v != 0) throw std::logic_error("marker lists: the reservoir needs a non-zero marker; workspace too small");

@@ -25,9 +25,10 @@ std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind) {
     case TreeKind::Rmst:
       return reweighted_mst(ws);
     case TreeKind::Tbt:
+    case TreeKind::Search:
       break;
   }
-  throw std::invalid_argument("build_tree: tbt is not a single spanning tree");
+  throw std::invalid_argument("build_tree: tbt and search are not fixed trees");
 }
 
 Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string tree_name,
@@ -42,12 +43,23 @@ Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string 
   return plan;
 }
 
-Plan make_plan(const HeightMap& input, const PlannerOptions& options) {
+Plan make_plan(const HeightMap& input, const PlannerOptions& options, PlanReport* report) {
   const Workspace ws = compute_workspace(input);
-  Plan plan = options.tree == TreeKind::Tbt ? tower_by_tower(ws)
-                                            : plan_on_tree(ws, build_tree(ws, options.tree),
-                                                           std::string(tree_name(options.tree)),
-                                                           options.inner);
+  Plan plan;
+  if (options.tree == TreeKind::Tbt) {
+    plan = tower_by_tower(ws);
+  } else if (options.tree == TreeKind::Search) {
+    SearchResult found = search_tree(ws, options.search, options.inner);
+    plan = plan_on_tree(ws, found.parent, "search", options.inner);
+    // The search scores trees without the paper fallback; make sure the
+    // result is never worse than the seed the user would otherwise get.
+    Plan seed = plan_on_tree(ws, build_tree(ws, TreeKind::Rmst), "search", options.inner);
+    if (seed.operations() < plan.operations()) plan = std::move(seed);
+    if (report) report->search = std::move(found);
+  } else {
+    plan = plan_on_tree(ws, build_tree(ws, options.tree), std::string(tree_name(options.tree)),
+                        options.inner);
+  }
   plan.input = ws.input;
   plan.workspace = ws.grid;
   plan.row_offset = ws.row_offset;

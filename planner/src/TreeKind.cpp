@@ -25,6 +25,8 @@ std::string_view tree_name(TreeKind kind) {
       return "mst";
     case TreeKind::Rmst:
       return "rmst";
+    case TreeKind::Search:
+      return "search";
   }
   return "?";
 }
@@ -32,6 +34,7 @@ std::string_view tree_name(TreeKind kind) {
 std::optional<TreeKind> parse_tree_kind(std::string_view name) {
   for (TreeKind k : kKinds)
     if (tree_name(k) == name) return k;
+  if (name == tree_name(TreeKind::Search)) return TreeKind::Search;
   return std::nullopt;
 }
 

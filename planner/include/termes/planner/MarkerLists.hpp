@@ -36,6 +36,8 @@ enum class InnerLoop {
 struct InnerLoopOptions {
   InnerLoop mode = InnerLoop::PhaseOffsets;
   int32_t max_offset = 2;  ///< largest delay tried per child, in add/remove pairs
+  /// Return the paper's lists when the node-by-node offsets do not beat them.
+  bool paper_fallback = true;
 };
 
 /// Chooses, at a node, the delay of each child (0..max_offset pairs) that

@@ -6,12 +6,12 @@
 namespace termes::planner {
 
 /// The outer-loop strategies of Kumar'14: which spanning tree of G to use.
-enum class TreeKind { Rbr, RbrLast, Cbc, CbcLast, Tbt, Mst, Rmst };
+enum class TreeKind { Rbr, RbrLast, Cbc, CbcLast, Tbt, Mst, Rmst, Search };
 
 /// Command-line name of a strategy ("rbr", "rbr-last", ...).
 std::string_view tree_name(TreeKind kind);
 std::optional<TreeKind> parse_tree_kind(std::string_view name);
-/// Every strategy, in the order tables print them.
+/// The paper's strategies, in the order tables print them (not Search).
 std::span<const TreeKind> all_tree_kinds();
 
 }  // namespace termes::planner

@@ -1,0 +1,44 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "termes/planner/MarkerLists.hpp"
+#include "termes/planner/Workspace.hpp"
+
+namespace termes::planner {
+
+/// Options of the tree local search; defaults are defined here once and the
+/// command line prints them from here.
+struct SearchOptions {
+  double time_limit_seconds = 1.0;  ///< wall-clock budget, used when iterations == 0
+  int64_t iterations = 0;           ///< moves per thread; > 0 makes the result deterministic
+  uint64_t seed = 1;
+  int32_t threads = 0;              ///< 0 = one per hardware thread
+  int32_t kick_after = 400;         ///< non-improving moves before a kick
+  int32_t kick_moves = 6;           ///< random moves a kick applies unconditionally
+  int32_t restart_after_kicks = 8;  ///< kicks before restarting from the best tree
+};
+
+/// How a search ended (a status value, not an exception).
+enum class SearchStatus { Improved, NoImprovement };
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::NoImprovement;
+  std::vector<int32_t> parent;  ///< the best tree found (kReservoir = S)
+  int64_t cost = 0;             ///< its cost under the phase-offset inner loop
+  int64_t seed_cost = 0;        ///< the best seed tree's cost
+  int64_t iterations = 0;       ///< moves tried, over all threads
+  int32_t threads = 0;
+};
+
+/// Anytime local search over spanning trees of G (Kumar'14, Future Work).
+/// Each thread starts from a paper tree (rmst, mst, rbr, ... in turn),
+/// applies random edge exchanges evaluated incrementally (IncrementalTree),
+/// accepts moves that do not raise the cost, and escapes local optima with
+/// kicks of random moves and restarts from its best tree. Threads are
+/// independent and the best result wins, lowest thread on ties, so a fixed
+/// seed and iteration budget give the same tree every time.
+SearchResult search_tree(const Workspace& ws, const SearchOptions& options, const InnerLoopOptions& inner);
+
+}  // namespace termes::planner
