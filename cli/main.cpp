@@ -16,7 +16,9 @@
 #include "termes/core/PlanFile.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
+#include "termes/planner/BlockReuse.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/planner/Reconfiguration.hpp"
 #include "termes/sim/PlanChecker.hpp"
 
 #ifndef TERMES_DATA_DIR
@@ -50,6 +52,9 @@ struct PlanArgs {
   std::string output;
   bool no_check = false;
   bool quiet = false;
+  std::string from;
+  bool reuse = false;
+  int64_t reservoir = -1;
   planner::PlannerOptions options;
 };
 
@@ -64,7 +69,23 @@ int run_plan(const PlanArgs& args) {
   options.inner.mode = args.inner == "paper" ? planner::InnerLoop::Paper : planner::InnerLoop::PhaseOffsets;
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlanReport report;
-  const Plan plan = planner::make_plan(input, options, &report);
+  Plan plan = args.from.empty() ? planner::make_plan(input, options, &report)
+                                : planner::plan_reconfiguration(read_structure(args.from), input, options);
+  std::string reuse_line;
+  if (args.reuse) {
+    const auto before = planner::travel_stats(plan);
+    const int64_t chains = planner::short_circuit(plan);
+    const auto after = planner::travel_stats(plan);
+    reuse_line = fmt::format("reuse: carried={} trips={}->{} distance={}->{}\n", chains, before.trips,
+                             after.trips, before.distance, after.distance);
+  }
+  if (args.reservoir >= 0) {
+    const auto stats = planner::travel_stats(plan);
+    if (stats.peak_blocks > args.reservoir)
+      throw InputError("--reservoir", fmt::format("{} blocks are too few: the plan has {} blocks out of the "
+                                                  "reservoir at once, after action {}",
+                                                  args.reservoir, stats.peak_blocks, stats.peak_after));
+  }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::string checked = "no";
@@ -80,15 +101,17 @@ int run_plan(const PlanArgs& args) {
   }
   if (!args.output.empty()) write_plan(plan, args.output);
   if (!args.quiet) {
-    const double ratio = plan.lower_bound ? static_cast<double>(plan.operations()) /
-                                                static_cast<double>(plan.lower_bound)
-                                          : 1.0;
+    const std::string ratio =
+        plan.lower_bound ? fmt::format("{:.3f}", static_cast<double>(plan.operations()) /
+                                                     static_cast<double>(plan.lower_bound))
+                         : (plan.operations() ? "inf" : "1.000");
     auto& out = args.output == "-" ? std::cerr : std::cout;
     fmt::print(out,
-               "tree={} operations={} adds={} removes={} lower_bound={} ratio={:.3f} "
+               "tree={} operations={} adds={} removes={} lower_bound={} ratio={} "
                "time_ms={:.3f} checked={}\n",
                plan.tree, plan.operations(), plan.adds(), plan.removes(), plan.lower_bound, ratio,
                ms, checked);
+    out << reuse_line;
     if (report.search)
       fmt::print(out, "search: seed_operations={} operations={} iterations={} threads={} status={}\n",
                  report.search->seed_cost, plan.operations(), report.search->iterations,
@@ -138,6 +161,12 @@ int main(int argc, char** argv) {
   plan->add_option("--inner", plan_args.inner, "Inner loop: offsets (phase offsets) or paper (Algorithm 3)")
       ->check(CLI::IsMember({"offsets", "paper"}))
       ->capture_default_str();
+  plan->add_option("--from", plan_args.from,
+                   "Reconfigure: start from this structure (same size) instead of empty");
+  plan->add_flag("--reuse", plan_args.reuse,
+                 "Carry removed blocks straight to the next drop-off where that is shorter");
+  plan->add_option("--reservoir", plan_args.reservoir, "Blocks in the reservoir (default: unlimited)")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 50));
   auto& search = plan_args.options.search;
   plan->add_option("--time-limit", search.time_limit_seconds, "search: wall-clock budget in seconds")
       ->check(CLI::Range(0.0, 86400.0))

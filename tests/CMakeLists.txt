@@ -9,7 +9,10 @@ add_executable(termes_tests
   test_workspace.cpp
   test_spanning_trees.cpp
   test_marker_lists.cpp
-  test_planner_properties.cpp)
+  test_planner_properties.cpp
+  test_tree_search.cpp
+  test_lower_bounds.cpp
+  test_reuse_and_reconfiguration.cpp)
 target_link_libraries(termes_tests PRIVATE termes::planner termes::sim GTest::gtest GTest::gmock GTest::gtest_main
   fmt::fmt termes_warnings)
 target_compile_definitions(termes_tests PRIVATE TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -109,6 +109,7 @@ void emit_plan(const Plan& plan, std::ostream& sink) {
         append_cell(out, g, cell);
       }
       out += ']';
+      if (a.carry) out += ",\"carry\"";
     }
     out += ']';
     flush_if_full();
@@ -262,7 +263,11 @@ Plan parse_plan(std::string_view text, const std::string& source) {
             route_coords.emplace_back(rr, rc);
           }
           a.route_length = static_cast<int32_t>(route_coords.size()) - a.route_offset;
-          if (json.next_item()) json.fail("too many elements; expected [op, row, col, route?]");
+          if (json.next_item()) {
+            if (json.read_string() != "carry") json.fail("expected \"carry\"");
+            a.carry = true;
+            if (json.next_item()) json.fail("too many elements; expected [op, row, col, route?, \"carry\"?]");
+          }
         }
         plan.actions.push_back(a);
       }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "termes/planner/LowerBounds.hpp"
 #include "termes/planner/MarkerLists.hpp"
 #include "termes/planner/PlanGeneration.hpp"
 #include "termes/planner/RootedTree.hpp"
@@ -64,7 +65,7 @@ Plan make_plan(const HeightMap& input, const PlannerOptions& options, PlanReport
   plan.workspace = ws.grid;
   plan.row_offset = ws.row_offset;
   plan.col_offset = ws.col_offset;
-  plan.lower_bound = sum_of_heights(input);
+  plan.lower_bound = lower_bounds(input).best();
   return plan;
 }
 

@@ -36,6 +36,8 @@ std::string_view rule_name(PlanRule rule) {
       return "remove-from-ground";
     case PlanRule::Unreachable:
       return "unreachable";
+    case PlanRule::CarryWithoutBlock: return "carry-without-block";
+    case PlanRule::CarryRouteStart: return "carry-route-start";
     case PlanRule::FinalHeightMismatch:
       return "final-height-mismatch";
   }
@@ -239,12 +241,18 @@ class Replay {
     return std::nullopt;  // unreachable: the counter said a bad edge exists
   }
 
-  std::optional<PlanViolation> walk_explicit_route(std::span<const int32_t> route) const {
+  std::optional<PlanViolation> walk_explicit_route(std::span<const int32_t> route, bool carry) const {
     if (route.empty()) return std::nullopt;
-    if (!g_.is_boundary(route[0]))
+    if (carry) {
+      // The robot is already on the grid, at the previous standing cell.
+      if (route[0] != last_stand_)
+        return fail(PlanRule::CarryRouteStart,
+                    fmt::format("carry route starts at {}, the robot stands at {}", where(route[0]),
+                                where(last_stand_)));
+    } else if (!g_.is_boundary(route[0]))
       return fail(PlanRule::RouteStartNotBoundary,
                   fmt::format("route starts at {}", where(route[0])));
-    if (!WorldRules::can_enter(h_[route[0]]))
+    if (!carry && !WorldRules::can_enter(h_[route[0]]))
       return fail(PlanRule::RouteEntryTooHigh,
                   fmt::format("route enters at {} of height {}", where(route[0]), h_[route[0]]));
     for (size_t k = 1; k < route.size(); ++k) {
@@ -265,10 +273,14 @@ class Replay {
     const char* op = a.op == Op::Add ? "+" : "-";
     if (a.op == Op::Remove && h_[x] == 0)
       return fail(PlanRule::RemoveFromGround, fmt::format("- at {}, which has no block", where(x)));
+    if (a.carry && (a.op != Op::Add || last_op_ != Op::Remove || last_stand_ == kOutside ||
+                    !a.has_route() || a.route_length == 0))
+      return fail(PlanRule::CarryWithoutBlock,
+                  "a carry must be an add with a route, right after a removal made on the grid");
     int32_t stand;
     if (a.has_route()) {
       const auto route = plan_.route(a);
-      if (auto v = walk_explicit_route(route)) return v;
+      if (auto v = walk_explicit_route(route, a.carry)) return v;
       stand = route.empty() ? kOutside : route.back();
     } else {
       stand = plan_.parent[x];
@@ -288,6 +300,8 @@ class Replay {
     if (bfs_ && stand != kOutside && !reachable_cells(g_, h_)[stand])
       return fail(PlanRule::Unreachable, fmt::format("no path from outside to {}", where(stand)));
     h_[x] += a.op == Op::Add ? 1 : -1;
+    last_op_ = a.op;
+    last_stand_ = stand;
     refresh_edge(x);
     for (int32_t k = child_begin_[x]; k < child_begin_[x + 1]; ++k) refresh_edge(child_[k]);
     return std::nullopt;
@@ -298,6 +312,8 @@ class Replay {
   HeightMap heights_;
   int32_t* h_;
   bool bfs_ = false;
+  Op last_op_ = Op::Add;  // no block in hand before the first action
+  int32_t last_stand_ = kOutside;
   std::vector<int32_t> child_begin_, child_, tin_, tout_;
   std::vector<bool> bad_;
   RangeCounter counter_;

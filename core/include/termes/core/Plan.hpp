@@ -15,11 +15,15 @@ enum class Op : int8_t { Add, Remove };
 /// One step of a plan. Without an explicit route the robot walks the tree
 /// path from S to parent(cell) and stands there; with one it walks the route
 /// (boundary cell first, standing cell last; empty = stand outside at S).
+/// A `carry` action is an add made with the block the previous action
+/// removed: its route starts at the previous standing cell instead of the
+/// boundary, and the robot never goes back to the reservoir in between.
 struct Action {
   Op op = Op::Add;
   int32_t cell = 0;
   int32_t route_offset = -1;  ///< into Plan::route_cells; -1 = implicit tree route
   int32_t route_length = 0;
+  bool carry = false;
 
   bool has_route() const { return route_offset >= 0; }
 };

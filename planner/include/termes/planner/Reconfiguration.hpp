@@ -1,0 +1,21 @@
+#pragma once
+#include "termes/core/Plan.hpp"
+#include "termes/planner/Planner.hpp"
+
+namespace termes::planner {
+
+/// Reconfiguration from a non-empty start (Kumar'14, Discussion): plan the
+/// initial and the goal structure from empty on one workspace (padded for
+/// the taller of the two at every cell), run the first plan backwards to
+/// take the initial structure down, then the second to build the goal. The
+/// reversed plan is legal: a route never crosses its own target, so each
+/// reversed step sees the same route heights with the roles of add and
+/// remove exchanged. Its actions carry explicit routes, since its tree is not
+/// the goal plan's. Adjacent actions that undo each other are then deleted
+/// (cancel_inverse_pairs), which removes all the work where both plans
+/// agree around the junction: reconfiguring a structure into itself costs 0.
+/// The plan's `initial` is set; its lower bound is the sum of
+/// |goal - initial| over cells. Throws InputError if the sizes differ.
+Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal, const PlannerOptions& options = {});
+
+}  // namespace termes::planner
