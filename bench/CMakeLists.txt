@@ -1,6 +1,6 @@
 # termes_bench: the paper's tables and the speed targets, shared by
 # `termes bench` and the Google Benchmark executable.
-add_library(termes_bench src/PaperTables.cpp)
+add_library(termes_bench src/PaperTables.cpp src/QualityBench.cpp)
 target_include_directories(termes_bench PUBLIC include)
 target_link_libraries(termes_bench PUBLIC termes::planner termes::sim PRIVATE fmt::fmt termes_warnings)
 

@@ -191,10 +191,16 @@ int main(int argc, char** argv) {
   bench::BenchOptions bench_options{TERMES_DATA_DIR, true};
   std::string table;
   auto* benchc = app.add_subcommand("bench", "Reproduce the paper's tables and the speed targets");
-  benchc->add_option("table", table, "table1, table2 or scale")
+  benchc->add_option("table", table, "table1, table2, scale or quality")
       ->required()
-      ->check(CLI::IsMember({"table1", "table2", "scale"}));
+      ->check(CLI::IsMember({"table1", "table2", "scale", "quality"}));
   benchc->add_option("--data", bench_options.data_dir, "Folder of bundled structures")
+      ->capture_default_str();
+  benchc->add_option("--time-limit", bench_options.search_seconds, "quality: seconds per search")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  benchc->add_option("--instances", bench_options.instances, "quality: instances per 15x15 row")
+      ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   bool bench_no_check = false;
   benchc->add_flag("--no-check", bench_no_check, "Do not check every plan");
@@ -236,6 +242,7 @@ int main(int argc, char** argv) {
       bench_options.check = !bench_no_check;
       if (table == "table1") return bench::run_table1(std::cout, bench_options);
       if (table == "table2") return bench::run_table2(std::cout, bench_options);
+      if (table == "quality") return bench::run_quality(std::cout, bench_options);
       return bench::run_scale(std::cout, bench_options, self_path(argv[0]));
     }
     if (*gen) {

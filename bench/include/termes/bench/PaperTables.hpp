@@ -8,6 +8,8 @@ namespace termes::bench {
 struct BenchOptions {
   std::string data_dir;  ///< where table2's structures live
   bool check = true;     ///< run the plan checker on every plan (a failure fails the bench)
+  double search_seconds = 1.0;  ///< quality: time limit of each search
+  int32_t instances = 100;      ///< quality: instances per 15x15 distribution
 };
 
 /// Regenerates the paper's Table 1 (10x10, max height 15, 10..90 % empty, 5
@@ -22,5 +24,10 @@ int run_table2(std::ostream& out, const BenchOptions& options);
 /// `termes plan` command on 1000x1000 H15 with its JSON written, measured as
 /// a child process (wall time and peak memory). `self` is the termes binary.
 int run_scale(std::ostream& out, const BenchOptions& options, const std::string& self);
+
+/// The plan-quality targets: tree search against rmst on the Table 1
+/// distribution and on 15x15 instances, against the exact optimum on every
+/// 2x2 instance with heights up to 3, and on a 100x100 instance.
+int run_quality(std::ostream& out, const BenchOptions& options);
 
 }  // namespace termes::bench
