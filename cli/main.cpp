@@ -17,6 +17,8 @@
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/BlockReuse.hpp"
+#include "termes/planner/ExactSolver.hpp"
+#include "termes/planner/LowerBounds.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
 #include "termes/sim/PlanChecker.hpp"
@@ -66,25 +68,28 @@ int run_plan(const PlanArgs& args) {
   const HeightMap input = read_structure(args.input);
   planner::PlannerOptions options = args.options;
   options.tree = *kind;
-  options.inner.mode = args.inner == "paper" ? planner::InnerLoop::Paper : planner::InnerLoop::PhaseOffsets;
+  options.inner.mode =
+      args.inner == "paper" ? planner::InnerLoop::Paper : planner::InnerLoop::PhaseOffsets;
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlanReport report;
-  Plan plan = args.from.empty() ? planner::make_plan(input, options, &report)
-                                : planner::plan_reconfiguration(read_structure(args.from), input, options);
+  Plan plan = args.from.empty()
+                  ? planner::make_plan(input, options, &report)
+                  : planner::plan_reconfiguration(read_structure(args.from), input, options);
   std::string reuse_line;
   if (args.reuse) {
     const auto before = planner::travel_stats(plan);
     const int64_t chains = planner::short_circuit(plan);
     const auto after = planner::travel_stats(plan);
-    reuse_line = fmt::format("reuse: carried={} trips={}->{} distance={}->{}\n", chains, before.trips,
-                             after.trips, before.distance, after.distance);
+    reuse_line = fmt::format("reuse: carried={} trips={}->{} distance={}->{}\n", chains,
+                             before.trips, after.trips, before.distance, after.distance);
   }
   if (args.reservoir >= 0) {
     const auto stats = planner::travel_stats(plan);
     if (stats.peak_blocks > args.reservoir)
-      throw InputError("--reservoir", fmt::format("{} blocks are too few: the plan has {} blocks out of the "
-                                                  "reservoir at once, after action {}",
-                                                  args.reservoir, stats.peak_blocks, stats.peak_after));
+      throw InputError("--reservoir",
+                       fmt::format("{} blocks are too few: the plan has {} blocks out of the "
+                                   "reservoir at once, after action {}",
+                                   args.reservoir, stats.peak_blocks, stats.peak_after));
   }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -101,10 +106,10 @@ int run_plan(const PlanArgs& args) {
   }
   if (!args.output.empty()) write_plan(plan, args.output);
   if (!args.quiet) {
-    const std::string ratio =
-        plan.lower_bound ? fmt::format("{:.3f}", static_cast<double>(plan.operations()) /
-                                                     static_cast<double>(plan.lower_bound))
-                         : (plan.operations() ? "inf" : "1.000");
+    const std::string ratio = plan.lower_bound
+                                  ? fmt::format("{:.3f}", static_cast<double>(plan.operations()) /
+                                                              static_cast<double>(plan.lower_bound))
+                                  : (plan.operations() ? "inf" : "1.000");
     auto& out = args.output == "-" ? std::cerr : std::cout;
     fmt::print(out,
                "tree={} operations={} adds={} removes={} lower_bound={} ratio={} "
@@ -113,11 +118,39 @@ int run_plan(const PlanArgs& args) {
                ms, checked);
     out << reuse_line;
     if (report.search)
-      fmt::print(out, "search: seed_operations={} operations={} iterations={} threads={} status={}\n",
-                 report.search->seed_cost, plan.operations(), report.search->iterations,
-                 report.search->threads,
-                 report.search->status == planner::SearchStatus::Improved ? "improved" : "no-improvement");
+      fmt::print(
+          out, "search: seed_operations={} operations={} iterations={} threads={} status={}\n",
+          report.search->seed_cost, plan.operations(), report.search->iterations,
+          report.search->threads,
+          report.search->status == planner::SearchStatus::Improved ? "improved" : "no-improvement");
   }
+  return 0;
+}
+
+int run_optimal(const std::string& path, const std::string& output,
+                const planner::ExactOptions& options) {
+  const HeightMap input = read_structure(path);
+  const planner::ExactResult result = planner::solve_optimal(input, options);
+  if (result.status != planner::ExactStatus::Optimal) {
+    fmt::print(stderr, "termes: optimal: {}\n", result.message);
+    return result.status == planner::ExactStatus::TooLarge ? kExitBadInput : 4;
+  }
+  const auto verdict = sim::check_plan(result.plan);
+  if (!verdict.ok()) {
+    fmt::print(stderr, "termes: internal error: the optimal plan is illegal: {}\n",
+               verdict.message());
+    return 3;
+  }
+  int64_t best = INT64_MAX;
+  std::string best_name;
+  for (auto k : planner::all_tree_kinds()) {
+    const int64_t n = planner::make_plan(input, {.tree = k}).operations();
+    if (n < best) best = n, best_name = std::string(planner::tree_name(k));
+  }
+  if (!output.empty()) write_plan(result.plan, output);
+  fmt::print("optimal operations={} expanded={} best_tree={} ({}) lower_bound={} checked=yes\n",
+             result.operations, result.expanded, best, best_name,
+             planner::lower_bounds(input).best());
   return 0;
 }
 
@@ -158,17 +191,20 @@ int main(int argc, char** argv) {
   plan->add_flag("--no-check", plan_args.no_check,
                  "Skip the independent plan checker (for huge runs)");
   plan->add_flag("-q,--quiet", plan_args.quiet, "Do not print the summary line");
-  plan->add_option("--inner", plan_args.inner, "Inner loop: offsets (phase offsets) or paper (Algorithm 3)")
+  plan->add_option("--inner", plan_args.inner,
+                   "Inner loop: offsets (phase offsets) or paper (Algorithm 3)")
       ->check(CLI::IsMember({"offsets", "paper"}))
       ->capture_default_str();
   plan->add_option("--from", plan_args.from,
                    "Reconfigure: start from this structure (same size) instead of empty");
   plan->add_flag("--reuse", plan_args.reuse,
                  "Carry removed blocks straight to the next drop-off where that is shorter");
-  plan->add_option("--reservoir", plan_args.reservoir, "Blocks in the reservoir (default: unlimited)")
+  plan->add_option("--reservoir", plan_args.reservoir,
+                   "Blocks in the reservoir (default: unlimited)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 50));
   auto& search = plan_args.options.search;
-  plan->add_option("--time-limit", search.time_limit_seconds, "search: wall-clock budget in seconds")
+  plan->add_option("--time-limit", search.time_limit_seconds,
+                   "search: wall-clock budget in seconds")
       ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
   plan->add_option("--iterations", search.iterations,
@@ -204,6 +240,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool bench_no_check = false;
   benchc->add_flag("--no-check", bench_no_check, "Do not check every plan");
+
+  std::string optimal_input, optimal_out;
+  planner::ExactOptions exact_options;
+  auto* optimal = app.add_subcommand(
+      "optimal",
+      "Exact optimum by A* for tiny instances (exit 2 if too large, 4 if out of budget)");
+  optimal->add_option("input", optimal_input, "Structure file ('-' = stdin)")->required();
+  optimal->add_option("-o,--output", optimal_out, "Write the optimal plan here");
+  optimal
+      ->add_option("--time-limit", exact_options.time_limit_seconds,
+                   "Give up after this many seconds")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+  optimal
+      ->add_option("--max-expansions", exact_options.max_expansions,
+                   "Give up after this many states")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
+      ->capture_default_str();
 
   int32_t gen_rows = 10, gen_cols = 10, gen_height = 15;
   double gen_empty = 0.5;
@@ -245,6 +299,7 @@ int main(int argc, char** argv) {
       if (table == "quality") return bench::run_quality(std::cout, bench_options);
       return bench::run_scale(std::cout, bench_options, self_path(argv[0]));
     }
+    if (*optimal) return run_optimal(optimal_input, optimal_out, exact_options);
     if (*gen) {
       const std::string text =
           format_structure(random_structure(gen_rows, gen_cols, gen_height, gen_empty, gen_seed));

@@ -2,6 +2,7 @@
 # 2014). Plain C++, no middleware.
 add_library(termes_planner
   src/BlockReuse.cpp
+  src/ExactSolver.cpp
   src/IncrementalTree.cpp
   src/LowerBounds.cpp
   src/MarkerLists.cpp

@@ -10,6 +10,7 @@ add_executable(termes_tests
   test_spanning_trees.cpp
   test_marker_lists.cpp
   test_planner_properties.cpp
+  test_exact_solver.cpp
   test_tree_search.cpp
   test_lower_bounds.cpp
   test_reuse_and_reconfiguration.cpp)

@@ -30,8 +30,9 @@ TEST(LowerBounds, NeverAboveAnyLegalPlan) {
   for (int i = 0; i < 400; ++i) {
     const auto rows = static_cast<int32_t>(1 + rng.below(7));
     const auto cols = static_cast<int32_t>(1 + rng.below(7));
-    const HeightMap input = random_structure(rows, cols, static_cast<int32_t>(1 + rng.below(12)),
-                                             static_cast<double>(rng.below(100)) / 100.0, rng.next());
+    const HeightMap input =
+        random_structure(rows, cols, static_cast<int32_t>(1 + rng.below(12)),
+                         static_cast<double>(rng.below(100)) / 100.0, rng.next());
     const LowerBounds b = lower_bounds(input);
     EXPECT_GE(b.ramp_excess, b.sum_of_heights);
     for (TreeKind k : all_tree_kinds()) {

@@ -327,9 +327,16 @@ TEST(PlanFileErrors, RouteStepOfWrongShape) {
 
 TEST(PlanFileErrors, ActionWithTooManyElements) {
   const std::string msg =
-      parse_error(base_with(R"(["+",1,0,[[0,0]]],)", R"(["+",1,0,[[0,0]],1],)"));
+      parse_error(base_with(R"(["+",1,0,[[0,0]]],)", R"(["+",1,0,[[0,0]],"carry",1],)"));
   EXPECT_THAT(msg, HasSubstr("actions[1]"));
   EXPECT_THAT(msg, HasSubstr("too many elements"));
+}
+
+TEST(PlanFileErrors, ActionWithAnUnknownFlag) {
+  const std::string msg =
+      parse_error(base_with(R"(["+",1,0,[[0,0]]],)", R"(["+",1,0,[[0,0]],"fly"],)"));
+  EXPECT_THAT(msg, HasSubstr("actions[1][4]"));
+  EXPECT_THAT(msg, HasSubstr("expected \"carry\""));
 }
 
 TEST(PlanFileErrors, ActionMissingColumn) {

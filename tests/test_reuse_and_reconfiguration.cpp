@@ -13,7 +13,8 @@ namespace termes::planner {
 namespace {
 
 using sim::PlanRule;
-constexpr auto kRoutesOnly = sim::PlanCheckOptions{.reachability = sim::PlanCheckOptions::Reachability::Never};
+constexpr auto kRoutesOnly =
+    sim::PlanCheckOptions{.reachability = sim::PlanCheckOptions::Reachability::Never};
 
 HeightMap random_instance(SplitMix64& rng, int32_t rows, int32_t cols) {
   return random_structure(rows, cols, static_cast<int32_t>(1 + rng.below(8)),
@@ -35,7 +36,7 @@ TEST(BlockReuse, ShortCircuitedPlansStayLegalAndNeverTravelMore) {
     ASSERT_TRUE(result.ok()) << "instance " << i << ": " << result.message();
     EXPECT_LE(after.trips, before.trips);
     EXPECT_LE(after.distance, before.distance);
-    EXPECT_EQ(before.trips - after.trips, chains);  // each carry saves one trip
+    EXPECT_EQ(before.trips - after.trips, chains);     // each carry saves one trip
     EXPECT_EQ(after.peak_blocks, before.peak_blocks);  // carrying never needs more blocks
   }
   EXPECT_GT(carried, 0) << "the pass should find some removal directly followed by an addition";
@@ -46,7 +47,8 @@ TEST(BlockReuse, CarriedPlansRoundTripThroughTheFileFormat) {
   ASSERT_GT(short_circuit(plan), 0);
   const Plan back = parse_plan(format_plan(plan), "mem");
   ASSERT_EQ(back.actions.size(), plan.actions.size());
-  for (size_t i = 0; i < plan.actions.size(); ++i) EXPECT_EQ(back.actions[i].carry, plan.actions[i].carry);
+  for (size_t i = 0; i < plan.actions.size(); ++i)
+    EXPECT_EQ(back.actions[i].carry, plan.actions[i].carry);
   EXPECT_TRUE(sim::check_plan(back).ok());
 }
 
@@ -95,9 +97,11 @@ TEST(BlockReuse, PeakBlocksIsTheReservoirNeeded) {
 TEST(Reconfiguration, RoundTripsAreLegalInBothDirections) {
   SplitMix64 rng(23);
   for (int i = 0; i < 1000; ++i) {
-    const auto rows = static_cast<int32_t>(1 + rng.below(6)), cols = static_cast<int32_t>(1 + rng.below(6));
+    const auto rows = static_cast<int32_t>(1 + rng.below(6)),
+               cols = static_cast<int32_t>(1 + rng.below(6));
     const HeightMap a = random_instance(rng, rows, cols), b = random_instance(rng, rows, cols);
-    const TreeKind kind = i % 3 == 0 ? TreeKind::Tbt : (i % 3 == 1 ? TreeKind::Mst : TreeKind::Rmst);
+    const TreeKind kind =
+        i % 3 == 0 ? TreeKind::Tbt : (i % 3 == 1 ? TreeKind::Mst : TreeKind::Rmst);
     for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
       Plan plan = plan_reconfiguration(from, to, {.tree = kind});
       ASSERT_TRUE(plan.initial.has_value());

@@ -34,7 +34,8 @@ TEST(IncrementalTree, MatchesFullRecomputationAfterEveryMove) {
         if (rng.below(2)) {
           tree.undo();
           ASSERT_EQ(tree.cost(), before);
-          ASSERT_EQ(tree.cost(), tree.full_cost()) << "after undo, seed " << seed << " step " << step;
+          ASSERT_EQ(tree.cost(), tree.full_cost())
+              << "after undo, seed " << seed << " step " << step;
         } else {
           tree.commit();
         }
@@ -53,7 +54,8 @@ TEST(TreeSearch, PlansPassTheCheckerAndNeverLoseToTheirSeed) {
     PlanReport report;
     const Plan plan = make_plan(input, options, &report);
     ASSERT_TRUE(report.search.has_value());
-    const auto result = sim::check_plan(plan, {.reachability = sim::PlanCheckOptions::Reachability::Never});
+    const auto result =
+        sim::check_plan(plan, {.reachability = sim::PlanCheckOptions::Reachability::Never});
     ASSERT_TRUE(result.ok()) << "seed " << seed << ": " << result.message();
     EXPECT_LE(plan.operations(), report.search->cost);
     EXPECT_LE(report.search->cost, report.search->seed_cost);
@@ -86,7 +88,8 @@ TEST(TreeSearch, FindsBetterTreesThanRmst) {
   PlannerOptions options{.tree = TreeKind::Search};
   options.search.iterations = 20000;
   const int64_t searched = make_plan(input, options).operations();
-  const int64_t rmst = make_plan(input, {.tree = TreeKind::Rmst, .inner = {.mode = InnerLoop::Paper}}).operations();
+  const int64_t rmst =
+      make_plan(input, {.tree = TreeKind::Rmst, .inner = {.mode = InnerLoop::Paper}}).operations();
   EXPECT_LT(searched, rmst * 9 / 10) << "searched " << searched << " rmst " << rmst;
 }
 

@@ -81,8 +81,9 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
   fmt::print(
       out, "Table 1: 10x10, heights uniform in 1..15, exactly p% empty cells, {} seeds per row.\n",
       kSeeds);
-  fmt::print(out, "Medians of operations with the paper's inner loop, the paper's numbers in brackets;\n"
-                  "the last column is rmst with phase offsets.\n\n");
+  fmt::print(out,
+             "Medians of operations with the paper's inner loop, the paper's numbers in brackets;\n"
+             "the last column is rmst with phase offsets.\n\n");
   fmt::print(
       out,
       "| %Empty | sum h | TBT (paper) | RBR (paper) | MST (paper) | RMST (paper) | RMST/RBR | "

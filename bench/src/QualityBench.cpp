@@ -29,14 +29,16 @@ struct Judge {
   int illegal = 0;
 
   int64_t ops(const Plan& plan) {
-    if (options.check && !sim::check_plan(plan, {.reachability = sim::PlanCheckOptions::Reachability::Never}).ok()) {
+    if (options.check &&
+        !sim::check_plan(plan, {.reachability = sim::PlanCheckOptions::Reachability::Never}).ok()) {
       fmt::print(out, "ILLEGAL {} plan\n", plan.tree);
       ++illegal;
     }
     return plan.operations();
   }
   int64_t rmst(const HeightMap& input) {
-    return ops(planner::make_plan(input, {.tree = TreeKind::Rmst, .inner = {.mode = InnerLoop::Paper}}));
+    return ops(
+        planner::make_plan(input, {.tree = TreeKind::Rmst, .inner = {.mode = InnerLoop::Paper}}));
   }
   int64_t search(const HeightMap& input, double seconds, uint64_t seed = 1) {
     planner::PlannerOptions o{.tree = TreeKind::Search};
@@ -58,13 +60,17 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
   Judge judge{options, out};
   const double T = options.search_seconds;
 
-  fmt::print(out, "1. Table 1 distribution (10x10, H15, 5 seeds per row), search {:.2f} s vs rmst (paper):\n\n", T);
+  fmt::print(
+      out,
+      "1. Table 1 distribution (10x10, H15, 5 seeds per row), search {:.2f} s vs rmst (paper):\n\n",
+      T);
   fmt::print(out, "| %Empty | RMST | search | search/RMST |\n|---:|---:|---:|---:|\n");
   std::vector<double> row_ratios;
   for (int p = 10; p <= 90; p += 10) {
     std::vector<double> r, s;
     for (int seed = 0; seed < 5; ++seed) {
-      const HeightMap input = random_structure(10, 10, 15, p / 100.0, static_cast<uint64_t>(p * 1000 + seed));
+      const HeightMap input =
+          random_structure(10, 10, 15, p / 100.0, static_cast<uint64_t>(p * 1000 + seed));
       r.push_back(static_cast<double>(judge.rmst(input)));
       s.push_back(static_cast<double>(judge.search(input, T)));
     }
@@ -74,19 +80,23 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
   const double table1 = median(row_ratios);
   fmt::print(out, "\nmedian over rows of search/rmst: {:.3f} (target <= 0.75)\n\n", table1);
 
-  fmt::print(out, "2. 15x15, H15, {} instances per row, search {:.2f} s; ratio search/rmst:\n\n", options.instances, T);
+  fmt::print(out, "2. 15x15, H15, {} instances per row, search {:.2f} s; ratio search/rmst:\n\n",
+             options.instances, T);
   fmt::print(out, "| %Empty | mean | std | published tree local search |\n|---:|---:|---:|---:|\n");
   for (const auto& [p, published] : {std::pair{30, 0.90}, std::pair{70, 0.87}}) {
     std::vector<double> ratios;
     for (int i = 0; i < options.instances; ++i) {
-      const HeightMap input = random_structure(15, 15, 15, p / 100.0, static_cast<uint64_t>(700000 + p * 1000 + i));
-      ratios.push_back(static_cast<double>(judge.search(input, T)) / static_cast<double>(judge.rmst(input)));
+      const HeightMap input =
+          random_structure(15, 15, 15, p / 100.0, static_cast<uint64_t>(700000 + p * 1000 + i));
+      ratios.push_back(static_cast<double>(judge.search(input, T)) /
+                       static_cast<double>(judge.rmst(input)));
     }
     double mean = 0, var = 0;
     for (double x : ratios) mean += x;
     mean /= static_cast<double>(ratios.size());
     for (double x : ratios) var += (x - mean) * (x - mean);
-    const double sd = ratios.size() > 1 ? std::sqrt(var / static_cast<double>(ratios.size() - 1)) : 0.0;
+    const double sd =
+        ratios.size() > 1 ? std::sqrt(var / static_cast<double>(ratios.size() - 1)) : 0.0;
     fmt::print(out, "| {} | {:.3f} | {:.3f} | {:.2f} |\n", p, mean, sd, published);
   }
   fmt::print(out, "(target: mean <= 0.85)\n\n");
@@ -119,14 +129,16 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     if (best_paper == exact.operations) ++paper_optimal;
     if (s - exact.operations > worst_gap) {
       worst_gap = s - exact.operations;
-      worst = fmt::format("[[{},{}],[{},{}]]: optimum {}, search {}", m(0, 0), m(0, 1), m(1, 0), m(1, 1),
-                          exact.operations, s);
+      worst = fmt::format("[[{},{}],[{},{}]]: optimum {}, search {}", m(0, 0), m(0, 1), m(1, 0),
+                          m(1, 1), exact.operations, s);
     }
   }
   fmt::print(out,
-             "instances {}, solved exactly {}; search optimal on {}, best paper tree (with offsets) optimal on {}; "
+             "instances {}, solved exactly {}; search optimal on {}, best paper tree (with "
+             "offsets) optimal on {}; "
              "lower bound tight on {}\nlargest search gap: {} ({})\n\n",
-             instances, solved, search_optimal, paper_optimal, bound_tight, worst_gap, worst.empty() ? "none" : worst);
+             instances, solved, search_optimal, paper_optimal, bound_tight, worst_gap,
+             worst.empty() ? "none" : worst);
 
   fmt::print(out, "4. Scale: 100x100, H15, 50% empty, search 10 s vs rmst:\n");
   {
@@ -134,7 +146,8 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     const int64_t r = judge.rmst(input);
     const auto t0 = std::chrono::steady_clock::now();
     const int64_t s = judge.search(input, 10.0);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print(out, "rmst {} -> search {} ({:.1f}% fewer) in {:.1f} s (target >= 15%)\n", r, s,
                100.0 * (1.0 - static_cast<double>(s) / static_cast<double>(r)), secs);
   }

@@ -128,30 +128,14 @@ std::string JsonCursor::read_string() {
     if (pos_ >= text_.size()) fail("unterminated string");
     const char esc = text_[pos_++];
     switch (esc) {
-      case '"':
-        out += '"';
-        break;
-      case '\\':
-        out += '\\';
-        break;
-      case '/':
-        out += '/';
-        break;
-      case 'b':
-        out += '\b';
-        break;
-      case 'f':
-        out += '\f';
-        break;
-      case 'n':
-        out += '\n';
-        break;
-      case 'r':
-        out += '\r';
-        break;
-      case 't':
-        out += '\t';
-        break;
+      case '"': out += '"'; break;
+      case '\\': out += '\\'; break;
+      case '/': out += '/'; break;
+      case 'b': out += '\b'; break;
+      case 'f': out += '\f'; break;
+      case 'n': out += '\n'; break;
+      case 'r': out += '\r'; break;
+      case 't': out += '\t'; break;
       case 'u': {
         if (pos_ + 4 > text_.size()) fail("truncated \\u escape");
         unsigned code = 0;
@@ -172,9 +156,7 @@ std::string JsonCursor::read_string() {
         }
         break;
       }
-      default:
-        --pos_;
-        fail("bad escape in a string");
+      default: --pos_; fail("bad escape in a string");
     }
   }
 }

@@ -266,7 +266,8 @@ Plan parse_plan(std::string_view text, const std::string& source) {
           if (json.next_item()) {
             if (json.read_string() != "carry") json.fail("expected \"carry\"");
             a.carry = true;
-            if (json.next_item()) json.fail("too many elements; expected [op, row, col, route?, \"carry\"?]");
+            if (json.next_item())
+              json.fail("too many elements; expected [op, row, col, route?, \"carry\"?]");
           }
         }
         plan.actions.push_back(a);

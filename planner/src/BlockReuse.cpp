@@ -29,8 +29,8 @@ int64_t tree_depth(const Plan& plan, int32_t cell, std::vector<int32_t>& memo) {
 
 // Shortest legal walk from `from` to `to` on heights h, at most `limit`
 // cells long; empty if there is none.
-std::vector<int32_t> shortest_walk(const Grid& g, const int32_t* h, int32_t from, int32_t to, int64_t limit,
-                                   std::vector<int32_t>& prev) {
+std::vector<int32_t> shortest_walk(const Grid& g, const int32_t* h, int32_t from, int32_t to,
+                                   int64_t limit, std::vector<int32_t>& prev) {
   std::vector<int32_t> frontier{from}, next, touched{from};
   prev[from] = from;
   bool found = from == to;
@@ -92,7 +92,8 @@ TravelStats travel_stats(const Plan& plan) {
     }
     // Out again: back along the route in, or, for a carried block, along the
     // tree path from the standing cell (the way its own route came in).
-    if (!next_carries) s.distance += a.carry ? tree_depth(plan, standing_cell(plan, a), memo) : length(a);
+    if (!next_carries)
+      s.distance += a.carry ? tree_depth(plan, standing_cell(plan, a), memo) : length(a);
     out_blocks += a.op == Op::Add ? 1 : -1;
     if (out_blocks > s.peak_blocks) {
       s.peak_blocks = out_blocks;

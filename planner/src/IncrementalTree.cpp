@@ -6,8 +6,8 @@
 
 namespace termes::planner {
 
-IncrementalTree::IncrementalTree(const Grid& grid, const HeightMap& target, std::vector<int32_t> parent,
-                                 InnerLoopOptions inner)
+IncrementalTree::IncrementalTree(const Grid& grid, const HeightMap& target,
+                                 std::vector<int32_t> parent, InnerLoopOptions inner)
     : grid_(grid), target_(&target), inner_(inner) {
   inner_.paper_fallback = false;  // node-by-node choices, as full_cost() recomputes them
   const int32_t n = grid_.cells();
@@ -76,7 +76,8 @@ void IncrementalTree::recompute(int32_t node) {
   for (size_t i = 0; i < kids_.size(); ++i) shift_[ch[i]] = kids_[i].shift;
 }
 
-void IncrementalTree::recompute_paths(const std::vector<int32_t>& bottom_up, int32_t start_a, int32_t start_b) {
+void IncrementalTree::recompute_paths(const std::vector<int32_t>& bottom_up, int32_t start_a,
+                                      int32_t start_b) {
   for (int32_t x : bottom_up) recompute(x);
   // Two paths to S that may merge: recompute the part of b's path below the
   // merge first, then all of a's, so every node follows its changed children.
@@ -90,7 +91,8 @@ bool IncrementalTree::random_move(SplitMix64& rng) {
   const int32_t n = grid_.cells();
   log_.clear();
   reparents_.clear();
-  int32_t u = static_cast<int32_t>(rng.below(static_cast<uint64_t>(n)));
+  int32_t u = focus_.empty() ? static_cast<int32_t>(rng.below(static_cast<uint64_t>(n)))
+                             : focus_[rng.below(focus_.size())];
   int32_t nb[4];
   const int k = grid_.neighbours(u, nb);
   const int choices = k + (grid_.is_boundary(u) ? 1 : 0);
@@ -126,7 +128,8 @@ bool IncrementalTree::random_move(SplitMix64& rng) {
   reparents_.push_back({u, parent_[u]});
   set_parent(u, v);
   saved_cost_ = cost_;
-  std::vector<int32_t> reversed(path_u.begin(), path_u.begin() + static_cast<std::ptrdiff_t>(idx) + 1);
+  std::vector<int32_t> reversed(path_u.begin(),
+                                path_u.begin() + static_cast<std::ptrdiff_t>(idx) + 1);
   std::reverse(reversed.begin(), reversed.end());  // a (now deepest) first
   recompute_paths(reversed, v, old_parent);
   return true;
@@ -139,9 +142,25 @@ void IncrementalTree::undo() {
       if (child != kNoChild) shift_[child] = shift;
   }
   log_.clear();
-  for (auto it = reparents_.rbegin(); it != reparents_.rend(); ++it) set_parent(it->node, it->old_parent);
+  for (auto it = reparents_.rbegin(); it != reparents_.rend(); ++it)
+    set_parent(it->node, it->old_parent);
   reparents_.clear();
   cost_ = saved_cost_;
+}
+
+std::vector<int32_t> IncrementalTree::busy_cells() const {
+  std::vector<bool> busy(static_cast<size_t>(grid_.cells()), false);
+  int32_t nb[4];
+  for (int32_t c = 0; c < grid_.cells(); ++c) {
+    if (*std::max_element(lists_[c].begin(), lists_[c].end()) == 0) continue;
+    busy[c] = true;
+    const int k = grid_.neighbours(c, nb);
+    for (int i = 0; i < k; ++i) busy[nb[i]] = true;
+  }
+  std::vector<int32_t> out;
+  for (int32_t c = 0; c < grid_.cells(); ++c)
+    if (busy[c]) out.push_back(c);
+  return out;
 }
 
 int64_t IncrementalTree::full_cost() const {

@@ -13,7 +13,8 @@ namespace {
 constexpr int64_t kInf = std::numeric_limits<int64_t>::max() / 4;
 
 // E(t) of LowerBounds.hpp for the tower at workspace cell t.
-int64_t tower_excess(const Workspace& ws, int32_t t, std::vector<int64_t>& next, std::vector<int64_t>& cur) {
+int64_t tower_excess(const Workspace& ws, int32_t t, std::vector<int64_t>& next,
+                     std::vector<int64_t>& cur) {
   const Grid& g = ws.grid;
   const int32_t H = ws.height(t);
   const int32_t r0 = std::max(0, g.row(t) - H), r1 = std::min(g.rows - 1, g.row(t) + H);

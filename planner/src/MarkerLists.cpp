@@ -14,7 +14,8 @@ int64_t total_variation(std::span<const int32_t> markers) {
 
 int64_t MarkerLists::total_variation() const {
   int64_t total = 0;
-  for (size_t v = 0; v < length_.size(); ++v) total += planner::total_variation(of(static_cast<int32_t>(v)));
+  for (size_t v = 0; v < length_.size(); ++v)
+    total += planner::total_variation(of(static_cast<int32_t>(v)));
   return total;
 }
 
@@ -38,15 +39,20 @@ void construct_list(int32_t h, std::span<const ShiftedList> kids, std::vector<in
   }
   // Step 5: make the user-specified height the last marker.
   if (len % 2 == 0) {
-    if (list.back() <= h) list.back() = h;
-    else list.push_back(h);
+    if (list.back() <= h)
+      list.back() = h;
+    else
+      list.push_back(h);
   } else {
-    if (list.back() >= h) list.back() = h;
-    else list.push_back(h);
+    if (list.back() >= h)
+      list.back() = h;
+    else
+      list.push_back(h);
   }
 }
 
-int64_t best_shifted_list(int32_t h, std::span<ShiftedList> kids, int32_t max_offset, std::vector<int32_t>& out) {
+int64_t best_shifted_list(int32_t h, std::span<ShiftedList> kids, int32_t max_offset,
+                          std::vector<int32_t>& out) {
   for (ShiftedList& k : kids) k.shift = 0;
   construct_list(h, kids, out);
   int64_t best_tv = total_variation(out);
@@ -93,7 +99,8 @@ void MarkerLists::compute_activity(const RootedTree& tree) {
   }
 }
 
-MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target, const InnerLoopOptions& options) {
+MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target,
+                               const InnerLoopOptions& options) {
   const int32_t nodes = tree.nodes();
   auto build = [&](bool offsets) {
     MarkerLists m;
@@ -129,7 +136,9 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target, 
       m = std::move(shifted);
   }
   for (int32_t v : m.of(tree.root()))
-    if (v != 0) throw std::logic_error("marker lists: the reservoir needs a non-zero marker; workspace too small");
+    if (v != 0)
+      throw std::logic_error(
+          "marker lists: the reservoir needs a non-zero marker; workspace too small");
   m.compute_activity(tree);
   return m;
 }

@@ -13,21 +13,14 @@ namespace termes::planner {
 
 std::vector<int32_t> build_tree(const Workspace& ws, TreeKind kind) {
   switch (kind) {
-    case TreeKind::Rbr:
-      return row_by_row_tree(ws.grid, false);
-    case TreeKind::RbrLast:
-      return row_by_row_tree(ws.grid, true);
-    case TreeKind::Cbc:
-      return column_by_column_tree(ws.grid, false);
-    case TreeKind::CbcLast:
-      return column_by_column_tree(ws.grid, true);
-    case TreeKind::Mst:
-      return minimum_spanning_tree(ws);
-    case TreeKind::Rmst:
-      return reweighted_mst(ws);
+    case TreeKind::Rbr: return row_by_row_tree(ws.grid, false);
+    case TreeKind::RbrLast: return row_by_row_tree(ws.grid, true);
+    case TreeKind::Cbc: return column_by_column_tree(ws.grid, false);
+    case TreeKind::CbcLast: return column_by_column_tree(ws.grid, true);
+    case TreeKind::Mst: return minimum_spanning_tree(ws);
+    case TreeKind::Rmst: return reweighted_mst(ws);
     case TreeKind::Tbt:
-    case TreeKind::Search:
-      break;
+    case TreeKind::Search: break;
   }
   throw std::invalid_argument("build_tree: tbt and search are not fixed trees");
 }

@@ -19,9 +19,11 @@ Plan plan_in_frame(const Workspace& frame, const HeightMap& target, const Planne
   if (options.tree == TreeKind::Tbt) {
     plan = tower_by_tower(ws);
   } else if (options.tree == TreeKind::Search) {
-    plan = plan_on_tree(ws, search_tree(ws, options.search, options.inner).parent, "search", options.inner);
+    plan = plan_on_tree(ws, search_tree(ws, options.search, options.inner).parent, "search",
+                        options.inner);
   } else {
-    plan = plan_on_tree(ws, build_tree(ws, options.tree), std::string(tree_name(options.tree)), options.inner);
+    plan = plan_on_tree(ws, build_tree(ws, options.tree), std::string(tree_name(options.tree)),
+                        options.inner);
   }
   plan.workspace = ws.grid;
   return plan;
@@ -29,10 +31,13 @@ Plan plan_in_frame(const Workspace& frame, const HeightMap& target, const Planne
 
 }  // namespace
 
-Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal, const PlannerOptions& options) {
+Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
+                          const PlannerOptions& options) {
   if (initial.rows() != goal.rows() || initial.cols() != goal.cols())
-    throw InputError("--from", fmt::format("the initial structure is {}x{} but the goal is {}x{}; they must match",
-                                           initial.rows(), initial.cols(), goal.rows(), goal.cols()));
+    throw InputError(
+        "--from",
+        fmt::format("the initial structure is {}x{} but the goal is {}x{}; they must match",
+                    initial.rows(), initial.cols(), goal.rows(), goal.cols()));
   const Workspace frame = compute_workspace(initial.cwiseMax(goal));
   const Plan down = plan_in_frame(frame, initial, options);
   Plan plan = plan_in_frame(frame, goal, options);
@@ -52,7 +57,8 @@ Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal, const
   plan.input = goal;
   plan.row_offset = frame.row_offset;
   plan.col_offset = frame.col_offset;
-  plan.initial = embed(initial, frame.grid.rows, frame.grid.cols, frame.row_offset, frame.col_offset);
+  plan.initial =
+      embed(initial, frame.grid.rows, frame.grid.cols, frame.row_offset, frame.col_offset);
   plan.lower_bound = (goal - initial).cwiseAbs().cast<int64_t>().sum();
   cancel_inverse_pairs(plan);  // where the two structures agree, the junction cancels out
   return plan;

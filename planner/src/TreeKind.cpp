@@ -11,22 +11,14 @@ constexpr std::array kKinds = {TreeKind::Tbt,     TreeKind::Rbr, TreeKind::RbrLa
 
 std::string_view tree_name(TreeKind kind) {
   switch (kind) {
-    case TreeKind::Rbr:
-      return "rbr";
-    case TreeKind::RbrLast:
-      return "rbr-last";
-    case TreeKind::Cbc:
-      return "cbc";
-    case TreeKind::CbcLast:
-      return "cbc-last";
-    case TreeKind::Tbt:
-      return "tbt";
-    case TreeKind::Mst:
-      return "mst";
-    case TreeKind::Rmst:
-      return "rmst";
-    case TreeKind::Search:
-      return "search";
+    case TreeKind::Rbr: return "rbr";
+    case TreeKind::RbrLast: return "rbr-last";
+    case TreeKind::Cbc: return "cbc";
+    case TreeKind::CbcLast: return "cbc-last";
+    case TreeKind::Tbt: return "tbt";
+    case TreeKind::Mst: return "mst";
+    case TreeKind::Rmst: return "rmst";
+    case TreeKind::Search: return "search";
   }
   return "?";
 }

@@ -14,8 +14,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr std::array kSeedTrees = {TreeKind::Rmst, TreeKind::Mst, TreeKind::Rbr, TreeKind::Cbc,
-                                   TreeKind::RbrLast, TreeKind::CbcLast};
+constexpr std::array kSeedTrees = {TreeKind::Rmst, TreeKind::Mst,     TreeKind::Rbr,
+                                   TreeKind::Cbc,  TreeKind::RbrLast, TreeKind::CbcLast};
 
 struct ThreadResult {
   std::vector<int32_t> parent;
@@ -24,18 +24,22 @@ struct ThreadResult {
   int64_t iterations = 0;
 };
 
-ThreadResult run_thread(const Workspace& ws, const SearchOptions& options, const InnerLoopOptions& inner,
-                        int32_t index, Clock::time_point deadline) {
+ThreadResult run_thread(const Workspace& ws, const SearchOptions& options,
+                        const InnerLoopOptions& inner, int32_t index, Clock::time_point deadline) {
   SplitMix64 rng(options.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(index) + 1);
   const TreeKind seed_kind = kSeedTrees[static_cast<size_t>(index) % kSeedTrees.size()];
   ThreadResult best;
   best.parent = build_tree(ws, seed_kind);
   IncrementalTree tree(ws.grid, ws.target, best.parent, inner);
+  // Moves far from any block rarely change the cost: focus where lists move.
+  const std::vector<int32_t> focus = options.focus ? tree.busy_cells() : std::vector<int32_t>{};
+  tree.focus_on(focus);
   best.cost = best.seed_cost = tree.cost();
   int64_t current = tree.cost();
   int32_t stall = 0, kicks = 0;
   for (int64_t it = 0;; ++it) {
-    if (options.iterations > 0 ? it >= options.iterations : ((it & 63) == 0 && Clock::now() >= deadline)) {
+    if (options.iterations > 0 ? it >= options.iterations
+                               : ((it & 63) == 0 && Clock::now() >= deadline)) {
       best.iterations = it;
       break;
     }
@@ -58,6 +62,7 @@ ThreadResult run_thread(const Workspace& ws, const SearchOptions& options, const
     if (++kicks >= options.restart_after_kicks) {
       kicks = 0;
       tree = IncrementalTree(ws.grid, ws.target, best.parent, inner);
+      tree.focus_on(focus);
     }
     for (int32_t k = 0; k < options.kick_moves; ++k)
       if (tree.random_move(rng)) tree.commit();
@@ -68,15 +73,19 @@ ThreadResult run_thread(const Workspace& ws, const SearchOptions& options, const
 
 }  // namespace
 
-SearchResult search_tree(const Workspace& ws, const SearchOptions& options, const InnerLoopOptions& inner) {
+SearchResult search_tree(const Workspace& ws, const SearchOptions& options,
+                         const InnerLoopOptions& inner) {
   const int32_t threads =
-      options.threads > 0 ? options.threads : std::max(1, static_cast<int32_t>(std::thread::hardware_concurrency()));
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(options.time_limit_seconds));
+      options.threads > 0 ? options.threads
+                          : std::max(1, static_cast<int32_t>(std::thread::hardware_concurrency()));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(options.time_limit_seconds));
   std::vector<ThreadResult> results(static_cast<size_t>(threads));
   std::vector<std::thread> workers;
   for (int32_t t = 1; t < threads; ++t)
-    workers.emplace_back([&, t] { results[static_cast<size_t>(t)] = run_thread(ws, options, inner, t, deadline); });
+    workers.emplace_back(
+        [&, t] { results[static_cast<size_t>(t)] = run_thread(ws, options, inner, t, deadline); });
   results[0] = run_thread(ws, options, inner, 0, deadline);
   for (auto& w : workers) w.join();
 

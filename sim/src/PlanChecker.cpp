@@ -10,36 +10,22 @@ namespace termes::sim {
 
 std::string_view rule_name(PlanRule rule) {
   switch (rule) {
-    case PlanRule::Malformed:
-      return "malformed";
-    case PlanRule::ParentNotAdjacent:
-      return "parent-not-adjacent";
-    case PlanRule::ReservoirNotBoundary:
-      return "reservoir-parent-not-boundary";
-    case PlanRule::ParentCycle:
-      return "parent-cycle";
-    case PlanRule::RouteStartNotBoundary:
-      return "route-start-not-boundary";
-    case PlanRule::RouteEntryTooHigh:
-      return "route-entry-too-high";
-    case PlanRule::RouteStepNotAdjacent:
-      return "route-step-not-adjacent";
-    case PlanRule::RouteStepTooSteep:
-      return "route-step-too-steep";
-    case PlanRule::StandNotAdjacent:
-      return "stand-not-adjacent";
-    case PlanRule::AddHeightMismatch:
-      return "add-height-mismatch";
-    case PlanRule::RemoveHeightMismatch:
-      return "remove-height-mismatch";
-    case PlanRule::RemoveFromGround:
-      return "remove-from-ground";
-    case PlanRule::Unreachable:
-      return "unreachable";
+    case PlanRule::Malformed: return "malformed";
+    case PlanRule::ParentNotAdjacent: return "parent-not-adjacent";
+    case PlanRule::ReservoirNotBoundary: return "reservoir-parent-not-boundary";
+    case PlanRule::ParentCycle: return "parent-cycle";
+    case PlanRule::RouteStartNotBoundary: return "route-start-not-boundary";
+    case PlanRule::RouteEntryTooHigh: return "route-entry-too-high";
+    case PlanRule::RouteStepNotAdjacent: return "route-step-not-adjacent";
+    case PlanRule::RouteStepTooSteep: return "route-step-too-steep";
+    case PlanRule::StandNotAdjacent: return "stand-not-adjacent";
+    case PlanRule::AddHeightMismatch: return "add-height-mismatch";
+    case PlanRule::RemoveHeightMismatch: return "remove-height-mismatch";
+    case PlanRule::RemoveFromGround: return "remove-from-ground";
+    case PlanRule::Unreachable: return "unreachable";
     case PlanRule::CarryWithoutBlock: return "carry-without-block";
     case PlanRule::CarryRouteStart: return "carry-route-start";
-    case PlanRule::FinalHeightMismatch:
-      return "final-height-mismatch";
+    case PlanRule::FinalHeightMismatch: return "final-height-mismatch";
   }
   return "?";
 }
@@ -241,7 +227,8 @@ class Replay {
     return std::nullopt;  // unreachable: the counter said a bad edge exists
   }
 
-  std::optional<PlanViolation> walk_explicit_route(std::span<const int32_t> route, bool carry) const {
+  std::optional<PlanViolation> walk_explicit_route(std::span<const int32_t> route,
+                                                   bool carry) const {
     if (route.empty()) return std::nullopt;
     if (carry) {
       // The robot is already on the grid, at the previous standing cell.

@@ -6,8 +6,8 @@ namespace termes::bench {
 
 /// Settings shared by the `termes bench` tables.
 struct BenchOptions {
-  std::string data_dir;  ///< where table2's structures live
-  bool check = true;     ///< run the plan checker on every plan (a failure fails the bench)
+  std::string data_dir;         ///< where table2's structures live
+  bool check = true;            ///< run the plan checker on every plan (a failure fails the bench)
   double search_seconds = 1.0;  ///< quality: time limit of each search
   int32_t instances = 100;      ///< quality: instances per 15x15 distribution
 };

@@ -13,8 +13,8 @@ namespace termes::planner {
 struct TravelStats {
   int64_t trips = 0;
   int64_t distance = 0;
-  int64_t peak_blocks = 0;     ///< most blocks out of the reservoir at once
-  int64_t peak_after = 0;      ///< the action after which that peak is reached
+  int64_t peak_blocks = 0;  ///< most blocks out of the reservoir at once
+  int64_t peak_after = 0;   ///< the action after which that peak is reached
 };
 
 TravelStats travel_stats(const Plan& plan);

@@ -1,7 +1,7 @@
 #pragma once
 #include <array>
-#include <utility>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "termes/core/HeightMap.hpp"
@@ -29,6 +29,11 @@ class IncrementalTree {
   /// Applies a random edge exchange. Returns false (and changes nothing) if
   /// the drawn edge was already in the tree.
   bool random_move(SplitMix64& rng);
+  /// Draws the moved edge's first end only from `cells` (all cells if empty).
+  void focus_on(std::vector<int32_t> cells) { focus_ = std::move(cells); }
+  /// Cells whose current list has a marker above 0, and their neighbours:
+  /// where moves can change the cost.
+  std::vector<int32_t> busy_cells() const;
   /// Undoes the last successful random_move().
   void undo();
   /// Forgets the undo log (the last move is kept).
@@ -57,8 +62,8 @@ class IncrementalTree {
   Grid grid_;
   const HeightMap* target_;
   InnerLoopOptions inner_;
-  std::vector<int32_t> parent_;                  // node ids; S = root()
-  std::vector<std::array<int32_t, 4>> children_; // sorted, kNoChild-padded; none kept for S
+  std::vector<int32_t> parent_;                   // node ids; S = root()
+  std::vector<std::array<int32_t, 4>> children_;  // sorted, kNoChild-padded; none kept for S
   std::vector<std::vector<int32_t>> lists_;
   std::vector<int32_t> shift_;
   int64_t cost_ = 0;
@@ -68,6 +73,7 @@ class IncrementalTree {
   std::vector<int32_t> mark_;  // scratch: generation stamps for path marking
   int32_t stamp_ = 0;
   std::vector<ShiftedList> kids_;
+  std::vector<int32_t> focus_;
   std::vector<int32_t> scratch_;
 };
 

@@ -21,7 +21,8 @@ struct ShiftedList {
 
 /// Algorithm 3 of Kumar'14 for one node of height `height`, from its
 /// children's (possibly shifted) lists; writes the node's list to `out`.
-void construct_list(int32_t height, std::span<const ShiftedList> children, std::vector<int32_t>& out);
+void construct_list(int32_t height, std::span<const ShiftedList> children,
+                    std::vector<int32_t>& out);
 
 /// Sum of |m[i] - m[i-1]|: the operations a list costs.
 int64_t total_variation(std::span<const int32_t> markers);
@@ -63,7 +64,9 @@ class MarkerLists {
   /// True if some node in the subtree of `node` changes height in the node's
   /// own interval k (1-based; requires length(node) > k). Lets plan
   /// generation skip subtrees with nothing to do in a phase.
-  bool active(int32_t node, int32_t k) const { return active_[static_cast<size_t>(offset_[node] + k)] != 0; }
+  bool active(int32_t node, int32_t k) const {
+    return active_[static_cast<size_t>(offset_[node] + k)] != 0;
+  }
   /// Sum over nodes of the total variation of their lists; equal to the
   /// number of operations of the plan Algorithm 4 generates.
   int64_t total_variation() const;

@@ -5,8 +5,8 @@
 
 #include "termes/core/Plan.hpp"
 #include "termes/planner/MarkerLists.hpp"
-#include "termes/planner/TreeSearch.hpp"
 #include "termes/planner/TreeKind.hpp"
+#include "termes/planner/TreeSearch.hpp"
 #include "termes/planner/Workspace.hpp"
 
 namespace termes::planner {
@@ -33,6 +33,7 @@ Plan plan_on_tree(const Workspace& ws, std::vector<int32_t> parent, std::string 
                   const InnerLoopOptions& inner = {});
 
 /// Plans `input` end to end: workspace, outer-loop tree, inner loop.
-Plan make_plan(const HeightMap& input, const PlannerOptions& options = {}, PlanReport* report = nullptr);
+Plan make_plan(const HeightMap& input, const PlannerOptions& options = {},
+               PlanReport* report = nullptr);
 
 }  // namespace termes::planner

@@ -16,6 +16,7 @@ namespace termes::planner {
 /// agree around the junction: reconfiguring a structure into itself costs 0.
 /// The plan's `initial` is set; its lower bound is the sum of
 /// |goal - initial| over cells. Throws InputError if the sizes differ.
-Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal, const PlannerOptions& options = {});
+Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
+                          const PlannerOptions& options = {});
 
 }  // namespace termes::planner

@@ -17,7 +17,8 @@ struct SearchOptions {
   int32_t threads = 0;              ///< 0 = one per hardware thread
   int32_t kick_after = 400;         ///< non-improving moves before a kick
   int32_t kick_moves = 6;           ///< random moves a kick applies unconditionally
-  int32_t restart_after_kicks = 8;  ///< kicks before restarting from the best tree
+  int32_t restart_after_kicks = 4;  ///< kicks before restarting from the best tree
+  bool focus = true;                ///< draw moves near cells whose seed lists are non-zero
 };
 
 /// How a search ended (a status value, not an exception).
@@ -39,6 +40,7 @@ struct SearchResult {
 /// kicks of random moves and restarts from its best tree. Threads are
 /// independent and the best result wins, lowest thread on ties, so a fixed
 /// seed and iteration budget give the same tree every time.
-SearchResult search_tree(const Workspace& ws, const SearchOptions& options, const InnerLoopOptions& inner);
+SearchResult search_tree(const Workspace& ws, const SearchOptions& options,
+                         const InnerLoopOptions& inner);
 
 }  // namespace termes::planner

@@ -22,7 +22,7 @@ enum class PlanRule {
   AddHeightMismatch,     ///< adding needs the robot level with the target
   RemoveHeightMismatch,  ///< removing needs the robot one below the target
   RemoveFromGround,
-  Unreachable,  ///< breadth-first search cannot reach the standing cell
+  Unreachable,        ///< breadth-first search cannot reach the standing cell
   CarryWithoutBlock,  ///< a carry that does not follow a removal made standing on the grid
   CarryRouteStart,    ///< a carry route that does not start where the robot stood
   FinalHeightMismatch,
