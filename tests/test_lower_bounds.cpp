@@ -58,3 +58,26 @@ TEST(LowerBounds, IsolatedTowerInsideAStructureStillNeedsItsRamp) {
 
 }  // namespace
 }  // namespace termes::planner
+
+#include "termes/planner/ExactSolver.hpp"
+
+namespace termes::planner {
+namespace {
+
+TEST(LowerBounds, NeverAboveTheExactOptimumOnEvery2x2WithHeightsUpTo2) {
+  int tight = 0;
+  for (int code = 0; code < 81; ++code) {
+    HeightMap m(2, 2);
+    int x = code;
+    for (int k = 0; k < 4; ++k, x /= 3) m.data()[k] = x % 3;
+    const ExactResult exact = solve_optimal(m);
+    ASSERT_EQ(exact.status, ExactStatus::Optimal) << exact.message;
+    const int64_t bound = lower_bounds(m).best();
+    ASSERT_LE(bound, exact.operations) << m;
+    tight += bound == exact.operations;
+  }
+  EXPECT_GT(tight, 40);  // measured: the bound is exact on most of these
+}
+
+}  // namespace
+}  // namespace termes::planner

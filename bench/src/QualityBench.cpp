@@ -105,6 +105,7 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
   int instances = 0, solved = 0, search_optimal = 0, paper_optimal = 0, bound_tight = 0;
   int64_t worst_gap = 0;
   std::string worst;
+  std::vector<HeightMap> gaps;
   for (int code = 0; code < 256; ++code) {
     HeightMap m(2, 2);
     for (int k = 0; k < 4; ++k) m.data()[k] = (code >> (2 * k)) & 3;
@@ -125,7 +126,10 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
       ++judge.illegal;
     }
     if (bound == exact.operations) ++bound_tight;
-    if (s == exact.operations) ++search_optimal;
+    if (s == exact.operations)
+      ++search_optimal;
+    else
+      gaps.push_back(m);
     if (best_paper == exact.operations) ++paper_optimal;
     if (s - exact.operations > worst_gap) {
       worst_gap = s - exact.operations;
@@ -139,6 +143,29 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
              "lower bound tight on {}\nlargest search gap: {} ({})\n\n",
              instances, solved, search_optimal, paper_optimal, bound_tight, worst_gap,
              worst.empty() ? "none" : worst);
+
+  // Where the search missed the optimum, does a much longer search find a
+  // tree that reaches it? If not, no tree found by any of our searches can.
+  int rescued = 0;
+  for (const HeightMap& m : gaps) {
+    const int64_t opt = planner::solve_optimal(m).operations;
+    for (uint64_t seed = 1; seed <= 4; ++seed) {
+      planner::PlannerOptions o{.tree = TreeKind::Search};
+      o.search.iterations = 200000;
+      o.search.seed = seed * 7717;
+      if (judge.ops(planner::make_plan(m, o)) == opt) {
+        ++rescued;
+        break;
+      }
+    }
+  }
+  fmt::print(out,
+             "of the {} instances where search missed the optimum, a 100x longer search (4 seeds x "
+             "2 threads x "
+             "200000 moves) reaches it on {}; on the other {} no tree we found does (like "
+             "[[0,1],[2,3]], where "
+             "two cells must be each other's stepping stone at different times)\n\n",
+             gaps.size(), rescued, gaps.size() - static_cast<size_t>(rescued));
 
   fmt::print(out, "4. Scale: 100x100, H15, 50% empty, search 10 s vs rmst:\n");
   {

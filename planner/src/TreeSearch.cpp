@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "termes/planner/IncrementalTree.hpp"
@@ -37,14 +38,32 @@ ThreadResult run_thread(const Workspace& ws, const SearchOptions& options,
   best.cost = best.seed_cost = tree.cost();
   int64_t current = tree.cost();
   int32_t stall = 0, kicks = 0;
+  const auto start = Clock::now();
+  double temperature = options.start_temperature;
   for (int64_t it = 0;; ++it) {
-    if (options.iterations > 0 ? it >= options.iterations
-                               : ((it & 63) == 0 && Clock::now() >= deadline)) {
+    if ((it & 63) == 0) {
+      const auto now = Clock::now();
+      if (options.iterations > 0 ? it >= options.iterations : now >= deadline) {
+        best.iterations = it;
+        break;
+      }
+      // Anneal linearly to zero over the budget (iterations if given, so the
+      // result stays deterministic; else wall time).
+      const double progress =
+          options.iterations > 0
+              ? static_cast<double>(it) / static_cast<double>(options.iterations)
+              : std::chrono::duration<double>(now - start).count() / options.time_limit_seconds;
+      temperature = options.start_temperature * std::max(0.0, 1.0 - progress);
+    } else if (options.iterations > 0 && it >= options.iterations) {
       best.iterations = it;
       break;
     }
     if (!tree.random_move(rng)) continue;
-    if (tree.cost() <= current) {
+    const int64_t delta = tree.cost() - current;
+    const bool accept =
+        delta <= 0 || (temperature > 0 && static_cast<double>(rng.next() >> 11) * 0x1.0p-53 <
+                                              std::exp(-static_cast<double>(delta) / temperature));
+    if (accept) {
       tree.commit();
       current = tree.cost();
       if (current < best.cost) {

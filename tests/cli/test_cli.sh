@@ -178,7 +178,7 @@ else
 fi
 
 # --- help -----------------------------------------------------------------------
-for sub in plan check bench generate; do
+for sub in plan check bench generate optimal; do
   run "$sub" --help
   if [ "$rc" -eq 0 ] && grep -q 'Usage' "$TMP/out"; then
     pass "$sub --help"
@@ -204,6 +204,44 @@ run generate --rows 5 --cols 4 --seed 3 -o "$TMP/gen2.txt"
 check "generate -o writes the same structure to a file" cmp -s "$TMP/gen1.txt" "$TMP/gen2.txt"
 run plan "$TMP/gen2.txt"
 check "a generated structure can be planned" [ "$rc" -eq 0 ]
+
+# --- beyond the paper ---------------------------------------------------------------
+run plan "$DATA/eiffel.txt" --tree search --iterations 500 --seed 4 -o "$TMP/s1.json"
+check "plan --tree search exits 0" [ "$rc" -eq 0 ]
+check "search prints its own line" grep -q '^search: seed_operations=' "$TMP/out"
+run plan "$DATA/eiffel.txt" --tree search --iterations 500 --seed 4 -o "$TMP/s2.json"
+check "search is deterministic for a seed and an iteration budget" cmp -s "$TMP/s1.json" "$TMP/s2.json"
+run check "$TMP/s1.json"
+check "the searched plan passes check" [ "$rc" -eq 0 ]
+run plan "$DATA/tower.txt" --tree rbr
+check "the lone tower's lower bound is h^2" grep -q 'lower_bound=25 ratio=1.000' "$TMP/out"
+run plan "$DATA/eiffel.txt" --inner paper
+check "--inner paper reproduces Algorithm 3 (427 on our Eiffel)" grep -q 'operations=427' "$TMP/out"
+run plan "$DATA/eiffel.txt" --reuse -o "$TMP/reuse.json"
+check "--reuse reports trips and distance" grep -q '^reuse: carried=[0-9]* trips=[0-9]*->[0-9]* distance=' "$TMP/out"
+run check "$TMP/reuse.json"
+check "a plan with carried blocks passes check" [ "$rc" -eq 0 ]
+expect_bad_input "--reservoir too small" plan "$DATA/eiffel.txt" --reservoir 3 -- "--reservoir: 3 blocks are too few"
+run plan "$DATA/giza.txt" --from "$DATA/giza.txt" -o "$TMP/same.json"
+check "reconfiguring a structure into itself costs 0" grep -q 'operations=0 ' "$TMP/out"
+printf '1 2 3\n0 0 0\n' >"$TMP/a.txt"
+printf '0 1 0\n3 2 1\n' >"$TMP/b.txt"
+run plan "$TMP/b.txt" --from "$TMP/a.txt" -o "$TMP/ab.json"
+check "--from plans a reconfiguration" [ "$rc" -eq 0 ]
+run check "$TMP/ab.json"
+check "the reconfiguration plan passes check" [ "$rc" -eq 0 ]
+check "the plan file carries the initial state" grep -q '"initial":' "$TMP/ab.json"
+run plan "$TMP/a.txt" --from "$TMP/b.txt"
+check "and back again" [ "$rc" -eq 0 ]
+expect_bad_input "--from with a different size" plan "$DATA/giza.txt" --from "$DATA/tower.txt" -- "must match"
+printf '0 1\n2 3\n' >"$TMP/gap.txt"
+run optimal "$TMP/gap.txt"
+check "optimal finds 6 on [[0,1],[2,3]], below every tree" grep -q 'optimal operations=6 .*best_tree=8' "$TMP/out"
+run optimal "$DATA/giza.txt"
+check "optimal refuses a large input with exit 2" [ "$rc" -eq 2 ]
+check "and says why" grep -q 'too large' "$TMP/err"
+run optimal "$DATA/column_2x2x3.txt" --max-expansions 3
+check "optimal out of budget exits 4" [ "$rc" -eq 4 ]
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -19,6 +19,8 @@ struct SearchOptions {
   int32_t kick_moves = 6;           ///< random moves a kick applies unconditionally
   int32_t restart_after_kicks = 4;  ///< kicks before restarting from the best tree
   bool focus = true;                ///< draw moves near cells whose seed lists are non-zero
+  double start_temperature = 0.5;   ///< annealing: accept a move costing d more with prob.
+                                    ///< exp(-d/T), T falling linearly to 0
 };
 
 /// How a search ended (a status value, not an exception).
@@ -36,8 +38,9 @@ struct SearchResult {
 /// Anytime local search over spanning trees of G (Kumar'14, Future Work).
 /// Each thread starts from a paper tree (rmst, mst, rbr, ... in turn),
 /// applies random edge exchanges evaluated incrementally (IncrementalTree),
-/// accepts moves that do not raise the cost, and escapes local optima with
-/// kicks of random moves and restarts from its best tree. Threads are
+/// accepts moves that do not raise the cost (and, while annealing, some that
+/// do), and escapes local optima with kicks of random moves and restarts
+/// from its best tree. Threads are
 /// independent and the best result wins, lowest thread on ties, so a fixed
 /// seed and iteration budget give the same tree every time.
 SearchResult search_tree(const Workspace& ws, const SearchOptions& options,
