@@ -16,6 +16,7 @@ add_executable(termes_tests
   test_reuse_and_reconfiguration.cpp)
 target_link_libraries(termes_tests PRIVATE termes::planner termes::sim GTest::gtest GTest::gmock GTest::gtest_main
   fmt::fmt termes_warnings)
+target_include_directories(termes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(termes_tests PRIVATE TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(termes_tests DISCOVERY_TIMEOUT 60)
 

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/Matrices.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/planner/ExactSolver.hpp"
 #include "termes/planner/Planner.hpp"
@@ -22,11 +23,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-HeightMap matrix(int rows, int cols, std::initializer_list<int32_t> values) {
-  HeightMap m(rows, cols);
-  std::copy(values.begin(), values.end(), m.data());
-  return m;
-}
+using termes::test::matrix;
 
 HeightMap filled(int rows, int cols, int32_t h) { return HeightMap::Constant(rows, cols, h); }
 

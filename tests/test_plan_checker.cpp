@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/Matrices.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/TreeKind.hpp"
@@ -34,11 +35,7 @@ using ::testing::StartsWith;
 
 using Reach = PlanCheckOptions::Reachability;
 
-HeightMap matrix(int rows, int cols, std::initializer_list<int32_t> values) {
-  HeightMap m(rows, cols);
-  std::copy(values.begin(), values.end(), m.data());
-  return m;
-}
+using termes::test::matrix;
 
 /// A 3x3 pyramid; every planner pads it into a 5x5 workspace at offset (1, 1).
 HeightMap pyramid() { return matrix(3, 3, {1, 2, 1, 2, 3, 2, 1, 2, 1}); }

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/Matrices.hpp"
 #include "termes/core/InputError.hpp"
 #include "termes/core/PlanFile.hpp"
 #include "termes/core/RandomStructure.hpp"
@@ -26,11 +27,7 @@ using termes::Plan;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-HeightMap matrix(int rows, int cols, std::initializer_list<int32_t> values) {
-  HeightMap m(rows, cols);
-  std::copy(values.begin(), values.end(), m.data());
-  return m;
-}
+using termes::test::matrix;
 
 std::vector<HeightMap> structures() {
   return {

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/Matrices.hpp"
 #include "termes/core/InputError.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/core/RandomStructure.hpp"
@@ -60,11 +61,7 @@ class TempFile {
   std::filesystem::path dir_, path_;
 };
 
-HeightMap matrix(int rows, int cols, std::initializer_list<int32_t> values) {
-  HeightMap m(rows, cols);
-  std::copy(values.begin(), values.end(), m.data());
-  return m;
-}
+using termes::test::matrix;
 
 TEST(StructureFile, ParsesCommentsBlankLinesTabsAndCrlf) {
   const std::string text =

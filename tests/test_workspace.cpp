@@ -1,22 +1,13 @@
 // Algorithm 1 (corrected): workspace sizes and offsets, worked by hand.
 #include <gtest/gtest.h>
 
+#include "support/Matrices.hpp"
 #include "termes/planner/Workspace.hpp"
 
 namespace termes::planner {
 namespace {
 
-HeightMap matrix(std::initializer_list<std::initializer_list<int32_t>> rows) {
-  HeightMap m(static_cast<Eigen::Index>(rows.size()),
-              static_cast<Eigen::Index>(rows.begin()->size()));
-  Eigen::Index r = 0;
-  for (const auto& row : rows) {
-    Eigen::Index c = 0;
-    for (int32_t v : row) m(r, c++) = v;
-    ++r;
-  }
-  return m;
-}
+using termes::test::matrix;
 
 TEST(Workspace, LoneTowerIsPaddedByHeightMinusOne) {
   const Workspace ws = compute_workspace(matrix({{5}}));

@@ -27,19 +27,26 @@ int64_t tower_excess(const Workspace& ws, int32_t t, std::vector<int64_t>& next,
   int32_t nb[4];
   // After the pass for d, next[k] is the least excess of a path from an
   // entry to window cell k, k being d steps before n; t itself is avoided.
-  std::vector<int64_t> at_one;
+  const int32_t tr = g.row(t) - r0, tc = g.col(t) - c0;
   for (int32_t d = H - 2; d >= 1; --d) {
     const int32_t need = H - 1 - d;
-    for (int32_t k = 0; k < w.cells(); ++k) {
-      if (k == tw) {
-        cur[k] = kInf;
-        continue;
+    // A cell d steps before a neighbour of t is within d + 1 of t; layer d
+    // only reads layer d + 1 within d + 2, which the previous pass wrote.
+    const int32_t radius = d + 1;
+    for (int32_t r = std::max(0, tr - radius); r <= std::min(w.rows - 1, tr + radius); ++r) {
+      const int32_t span = radius - std::abs(r - tr);
+      for (int32_t c = std::max(0, tc - span); c <= std::min(w.cols - 1, tc + span); ++c) {
+        const int32_t k = w.index(r, c);
+        if (k == tw) {
+          cur[k] = kInf;
+          continue;
+        }
+        const int32_t cell_id = cell(k);
+        int64_t best = (g.is_boundary(cell_id) && need <= 1) ? 0 : kInf;
+        const int n = w.neighbours(k, nb);
+        for (int i = 0; i < n; ++i) best = std::min(best, next[nb[i]]);
+        cur[k] = best >= kInf ? kInf : best + std::max(0, need - ws.height(cell_id));
       }
-      const int32_t c = cell(k);
-      int64_t best = (g.is_boundary(c) && need <= 1) ? 0 : kInf;
-      const int n = w.neighbours(k, nb);
-      for (int i = 0; i < n; ++i) best = std::min(best, next[nb[i]]);
-      cur[k] = best >= kInf ? kInf : best + std::max(0, need - ws.height(c));
     }
     std::swap(cur, next);
   }
@@ -77,8 +84,8 @@ LowerBounds lower_bounds(const HeightMap& input, int64_t work_budget) {
   std::vector<int64_t> next, cur;
   int64_t excess = 0, work = 0;
   for (int32_t t : towers) {
-    const int64_t side = 2 * int64_t{ws.height(t)} + 1;
-    work += side * side * ws.height(t);
+    const int64_t h = ws.height(t);
+    work += 2 * h * h * h / 3 + 1;  // the diamonds of all layers
     if (work > work_budget && t != towers.front()) break;
     excess = std::max(excess, tower_excess(ws, t, next, cur));
   }

@@ -56,18 +56,28 @@ int64_t best_shifted_list(int32_t h, std::span<ShiftedList> kids, int32_t max_of
   for (ShiftedList& k : kids) k.shift = 0;
   construct_list(h, kids, out);
   int64_t best_tv = total_variation(out);
-  if (kids.size() > 3 || max_offset <= 0) return best_tv;
+  // Delaying a child whose list is all zeros only lengthens it: keep those
+  // aligned, and enumerate delays for the others.
+  size_t movable[3];
+  size_t n = 0;
+  for (size_t i = 0; i < kids.size(); ++i) {
+    const auto& m = kids[i].markers;
+    if (std::any_of(m.begin(), m.end(), [](int32_t v) { return v != 0; })) {
+      if (n == 3) return best_tv;  // only S has more than three children
+      movable[n++] = i;
+    }
+  }
+  if (n == 0 || max_offset <= 0) return best_tv;
   size_t best_len = out.size();
   std::vector<int32_t> trial;
   int32_t offsets[3] = {0, 0, 0}, best[3] = {0, 0, 0};
-  const size_t n = kids.size();
   // Odometer over {0..max_offset}^n, all-zero first so ties keep the paper's lists.
   while (true) {
     size_t d = 0;
     while (d < n && offsets[d] == max_offset) offsets[d++] = 0;
     if (d == n) break;
     ++offsets[d];
-    for (size_t i = 0; i < n; ++i) kids[i].shift = 2 * offsets[i];
+    for (size_t i = 0; i < n; ++i) kids[movable[i]].shift = 2 * offsets[i];
     construct_list(h, kids, trial);
     const int64_t tv = total_variation(trial);
     if (tv < best_tv || (tv == best_tv && trial.size() < best_len)) {
@@ -77,7 +87,7 @@ int64_t best_shifted_list(int32_t h, std::span<ShiftedList> kids, int32_t max_of
       out.swap(trial);
     }
   }
-  for (size_t i = 0; i < n; ++i) kids[i].shift = 2 * best[i];
+  for (size_t i = 0; i < n; ++i) kids[movable[i]].shift = 2 * best[i];
   return best_tv;
 }
 

@@ -32,6 +32,6 @@ struct LowerBounds {
 /// The bound takes the worst tower, tallest first, while the work stays
 /// within `work_budget` cell-steps. A lone tower of height h gets exactly
 /// h^2, its optimum.
-LowerBounds lower_bounds(const HeightMap& input, int64_t work_budget = 50'000'000);
+LowerBounds lower_bounds(const HeightMap& input, int64_t work_budget = 20'000'000);
 
 }  // namespace termes::planner
