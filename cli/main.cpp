@@ -166,9 +166,11 @@ int run_check(const std::string& path, const std::string& reachability) {
     fmt::print("illegal: {}\n", result.message());
     return kExitViolation;
   }
-  fmt::print("legal: operations={} adds={} removes={} lower_bound={} reachability={}\n",
-             plan.operations(), plan.adds(), plan.removes(), plan.lower_bound,
-             result.reachability_checked ? "checked" : "skipped");
+  // The file's lower bound is its own claim; the checker does not verify it.
+  fmt::print(
+      "legal: operations={} adds={} removes={} start={} claimed_lower_bound={} reachability={}\n",
+      plan.operations(), plan.adds(), plan.removes(), plan.initial ? "initial" : "empty",
+      plan.lower_bound, result.reachability_checked ? "checked" : "skipped");
   return 0;
 }
 
@@ -207,8 +209,9 @@ int main(int argc, char** argv) {
                    "search: wall-clock budget in seconds")
       ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
-  plan->add_option("--iterations", search.iterations,
-                   "search: moves per thread instead of a time limit (deterministic)")
+  plan->add_option(
+          "--iterations", search.iterations,
+          "search: moves per thread instead of a time limit (deterministic for fixed --threads)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40))
       ->capture_default_str();
   plan->add_option("--seed", search.seed, "search: random seed")->capture_default_str();

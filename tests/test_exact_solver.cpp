@@ -87,8 +87,14 @@ TEST(ExactSolver, SelfClimbablePyramidsCostTheirSumOfHeights) {
   EXPECT_EQ(solve_and_check(matrix(2, 2, {1, 2, 2, 3})).operations, 8);
 }
 
-TEST(ExactSolver, StaircaseWithAGapCostsItsSum) {
-  EXPECT_EQ(solve_and_check(matrix(2, 2, {0, 1, 2, 3})).operations, 6);
+TEST(ExactSolver, GapStaircaseCostsEightOnceTheRobotMustGetOut) {
+  // [[0,1],[2,3]] can be built in 6 (its sum) if the robot may stay where it
+  // ends: it places the 3 standing on the 2, and then neither cell has a
+  // neighbour it can step down to. A robot must leave to fetch blocks and
+  // end off the grid, so the optimum is 8, which the tree planners reach.
+  const HeightMap gap = matrix(2, 2, {0, 1, 2, 3});
+  EXPECT_EQ(solve_and_check(gap).operations, 8);
+  EXPECT_EQ(make_plan(gap, {.tree = TreeKind::Rbr}).operations(), 8);
 }
 
 TEST(ExactSolver, FindsPlansThatNoTreeFinds) {

@@ -606,14 +606,23 @@ TEST(PlanChecker, ReachabilityIsReportedOnIllegalPlansToo) {
 }
 
 TEST(PlanChecker, RuleNamesAreDistinct) {
-  const std::vector<PlanRule> rules = {
-      PlanRule::ParentNotAdjacent,  PlanRule::ReservoirNotBoundary,
-      PlanRule::ParentCycle,        PlanRule::RouteStartNotBoundary,
-      PlanRule::RouteEntryTooHigh,  PlanRule::RouteStepNotAdjacent,
-      PlanRule::RouteStepTooSteep,  PlanRule::StandNotAdjacent,
-      PlanRule::AddHeightMismatch,  PlanRule::RemoveHeightMismatch,
-      PlanRule::RemoveFromGround,   PlanRule::Unreachable,
-      PlanRule::FinalHeightMismatch};
+  const std::vector<PlanRule> rules = {PlanRule::ParentNotAdjacent,
+                                       PlanRule::ReservoirNotBoundary,
+                                       PlanRule::ParentCycle,
+                                       PlanRule::RouteStartNotBoundary,
+                                       PlanRule::RouteEntryTooHigh,
+                                       PlanRule::RouteStepNotAdjacent,
+                                       PlanRule::RouteStepTooSteep,
+                                       PlanRule::StandNotAdjacent,
+                                       PlanRule::AddHeightMismatch,
+                                       PlanRule::RemoveHeightMismatch,
+                                       PlanRule::RemoveFromGround,
+                                       PlanRule::Unreachable,
+                                       PlanRule::FinalHeightMismatch,
+                                       PlanRule::Malformed,
+                                       PlanRule::CarryWithoutBlock,
+                                       PlanRule::CarryRouteStart,
+                                       PlanRule::Stranded};
   std::vector<std::string> names;
   for (PlanRule r : rules) names.emplace_back(termes::sim::rule_name(r));
   for (const auto& n : names) EXPECT_NE(n, "?");
@@ -783,6 +792,41 @@ TEST(PlanCheckerMalformed, WrongSizesAreReportedNotReadOutOfRange) {
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.violation->rule, PlanRule::Malformed);
   }
+}
+
+}  // namespace
+}  // namespace termes::sim
+
+namespace termes::sim {
+namespace {
+
+// Regression (review): an explicit route that crosses its own target could
+// leave the robot with no way out once the target changed height.
+TEST(PlanCheckerStranded, ActingOnACellOfTheRouteMustLeaveAWayOut) {
+  // 3x3: the ring is 3 high except (0, 1) at 1; the centre is at 1. The robot
+  // enters at (0, 1), walks to the centre and adds on (0, 1), which rises to
+  // 2: from the centre it can reach only cells higher than 1 on the boundary.
+  Plan p;
+  p.tree = "hand";
+  p.workspace = Grid{3, 3};
+  HeightMap start = HeightMap::Constant(3, 3, 3);
+  start(0, 1) = 1;
+  start(1, 1) = 1;
+  p.initial = start;
+  p.input = start;
+  p.input(0, 1) = 2;
+  p.parent = {kReservoir, kReservoir, kReservoir, kReservoir, 1,
+              kReservoir, kReservoir, kReservoir, kReservoir};
+  p.add_routed(Op::Add, 1, std::vector<int32_t>{1, 4});
+  const auto r = check_plan(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.violation->rule, PlanRule::Stranded);
+  EXPECT_EQ(r.violation->action, 0);
+
+  Plan ok = p;  // control: a low ring cell on the far side is a way out
+  (*ok.initial)(1, 0) = 1;
+  ok.input(1, 0) = 1;
+  EXPECT_TRUE(check_plan(ok).ok()) << check_plan(ok).message();
 }
 
 }  // namespace

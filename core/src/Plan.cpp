@@ -1,6 +1,8 @@
 #include "termes/core/Plan.hpp"
 
 #include <algorithm>
+#include <climits>
+#include <stdexcept>
 
 namespace termes {
 
@@ -28,6 +30,8 @@ HeightMap Plan::start() const {
 }
 
 void Plan::add_routed(Op op, int32_t cell, std::span<const int32_t> route) {
+  if (route_cells.size() + route.size() > static_cast<size_t>(INT32_MAX))
+    throw std::length_error("plan: more than 2^31 route cells");
   Action a;
   a.op = op;
   a.cell = cell;

@@ -157,6 +157,8 @@ HeightMap read_matrix_json(JsonCursor& json) {
     json.begin_array();
     while (json.next_item()) {
       values.push_back(static_cast<int32_t>(json.read_int(0, limits::kMaxHeight)));
+      if (static_cast<int64_t>(values.size()) > limits::kMaxWorkspaceCells)
+        json.fail("matrix larger than the workspace limit");
       if (++count > limits::kMaxInputSide * 4) json.fail("row too long");
     }
     if (cols < 0) cols = count;

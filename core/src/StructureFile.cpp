@@ -65,7 +65,9 @@ HeightMap parse_structure(std::string_view text, const std::string& source) {
             source, line, static_cast<int64_t>(j) + 1,
             fmt::format("unexpected {} in a number; heights must be integers", describe(row[j])));
       values.push_back(static_cast<int32_t>(value));
-      ++count;
+      if (++count > limits::kMaxInputSide)
+        throw InputError(source, line, column,
+                         fmt::format("more than {} values on one row", limits::kMaxInputSide));
       i = j;
     }
     if (count > 0) {

@@ -288,19 +288,19 @@ class World {
 
   /// Whether the robot can put a block on / take one from c on heights h,
   /// after search(h).
-  bool can_add(const int32_t* h, int32_t c) const { return can_work(h, c, h[c]); }
+  bool can_add(const int32_t* h, int32_t c) const { return can_work(h, c, h[c], +1); }
   bool can_remove(const int32_t* h, int32_t c) const {
-    return h[c] >= 1 && can_work(h, c, h[c] - 1);
+    return h[c] >= 1 && can_work(h, c, h[c] - 1, -1);
   }
 
   /// The route for working on c standing at `stand`, after search(h): empty
   /// when the robot can stand outside, else a shortest path from an entry
   /// cell to the standing cell (entry first).
-  std::vector<int32_t> route(const int32_t* h, int32_t c, int32_t stand) const {
+  std::vector<int32_t> route(const int32_t* h, int32_t c, int32_t stand, int32_t delta) const {
     if (stand == 0 && boundary(c)) return {};
     for (size_t i = 0; i < order_length_; ++i) {
       const int32_t v = queue_[i];
-      if (h[v] != stand || !grid_.adjacent(v, c)) continue;
+      if (h[v] != stand || !grid_.adjacent(v, c) || !exits_after(h, c, delta, v)) continue;
       std::vector<int32_t> path;
       for (int32_t u = v; u >= 0; u = pred_[static_cast<size_t>(u)]) path.push_back(u);
       std::reverse(path.begin(), path.end());
@@ -323,11 +323,37 @@ class World {
   }
 
  private:
-  bool can_work(const int32_t* h, int32_t c, int32_t stand) const {
+  // The robot must get back out once c has changed by delta: it fetches
+  // every block from the reservoir, and ends off the grid.
+  bool exits_after(const int32_t* h, int32_t c, int32_t delta, int32_t from) const {
+    std::array<int32_t, kMaxWorkspaceCells> after{};
+    std::array<uint8_t, kMaxWorkspaceCells> seen{};
+    std::array<int32_t, kMaxWorkspaceCells> queue{};
+    std::copy(h, h + cells_, after.begin());
+    after[static_cast<size_t>(c)] += delta;
+    size_t head = 0, tail = 0;
+    queue[tail++] = from;
+    seen[static_cast<size_t>(from)] = 1;
+    while (head < tail) {
+      const int32_t v = queue[head++];
+      if (boundary(v) && after[static_cast<size_t>(v)] <= 1) return true;
+      for (int k = 0; k < nbr_count(v); ++k) {
+        const int32_t w = nbr(v, k);
+        if (seen[static_cast<size_t>(w)] ||
+            std::abs(after[static_cast<size_t>(v)] - after[static_cast<size_t>(w)]) > 1)
+          continue;
+        seen[static_cast<size_t>(w)] = 1;
+        queue[tail++] = w;
+      }
+    }
+    return false;
+  }
+
+  bool can_work(const int32_t* h, int32_t c, int32_t stand, int32_t delta) const {
     if (stand == 0 && boundary(c)) return true;
     for (int k = 0; k < nbr_count(c); ++k) {
       const int32_t n = nbr(c, k);
-      if (h[n] == stand && reachable(n)) return true;
+      if (h[n] == stand && reachable(n) && exits_after(h, c, delta, n)) return true;
     }
     return false;
   }
@@ -913,8 +939,8 @@ ExactResult solve_optimal(const HeightMap& input, const ExactOptions& options) {
     });
     if (cell < 0) throw std::logic_error("solve_optimal: the plan does not replay");
     const auto ci = static_cast<size_t>(cell);
-    const std::vector<int32_t> route =
-        world.route(heights.data(), cell, removal ? heights[ci] - 1 : heights[ci]);
+    const std::vector<int32_t> route = world.route(
+        heights.data(), cell, removal ? heights[ci] - 1 : heights[ci], removal ? -1 : +1);
     plan.add_routed(removal ? Op::Remove : Op::Add, cell, route);
     heights[ci] += removal ? -1 : 1;
   }

@@ -1,5 +1,6 @@
 #include "termes/sim/PlanChecker.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include <fmt/format.h>
@@ -25,6 +26,7 @@ std::string_view rule_name(PlanRule rule) {
     case PlanRule::Unreachable: return "unreachable";
     case PlanRule::CarryWithoutBlock: return "carry-without-block";
     case PlanRule::CarryRouteStart: return "carry-route-start";
+    case PlanRule::Stranded: return "stranded";
     case PlanRule::FinalHeightMismatch: return "final-height-mismatch";
   }
   return "?";
@@ -91,6 +93,7 @@ class Replay {
     }
     build_route_index();
     for (size_t i = 0; i < plan_.actions.size(); ++i) {
+      next_carries_ = i + 1 < plan_.actions.size() && plan_.actions[i + 1].carry;
       if (auto v = apply(plan_.actions[i])) {
         v->action = static_cast<int64_t>(i);
         result.violation = std::move(v);
@@ -255,6 +258,25 @@ class Replay {
     return std::nullopt;
   }
 
+  // Breadth-first search from `from` to any boundary cell a robot can step off.
+  bool can_exit_from(int32_t from) const {
+    std::vector<bool> seen(static_cast<size_t>(g_.cells()), false);
+    std::vector<int32_t> queue{from};
+    seen[from] = true;
+    int32_t nb[4];
+    for (size_t i = 0; i < queue.size(); ++i) {
+      const int32_t v = queue[i];
+      if (g_.is_boundary(v) && WorldRules::can_enter(h_[v])) return true;
+      const int k = g_.neighbours(v, nb);
+      for (int j = 0; j < k; ++j)
+        if (!seen[nb[j]] && WorldRules::can_step(h_[v], h_[nb[j]])) {
+          seen[nb[j]] = true;
+          queue.push_back(nb[j]);
+        }
+    }
+    return false;
+  }
+
   std::optional<PlanViolation> apply(const Action& a) {
     const int32_t x = a.cell;
     const char* op = a.op == Op::Add ? "+" : "-";
@@ -287,6 +309,15 @@ class Replay {
     if (bfs_ && stand != kOutside && !reachable_cells(g_, h_)[stand])
       return fail(PlanRule::Unreachable, fmt::format("no path from outside to {}", where(stand)));
     h_[x] += a.op == Op::Add ? 1 : -1;
+    // A route never needs to cross its own target; if one does, the changed
+    // cell may cut the robot off: it must still be able to walk out, unless
+    // it carries the block on to the next action.
+    if (a.has_route() && stand != kOutside && !next_carries_) {
+      const auto route = plan_.route(a);
+      if (std::find(route.begin(), route.end(), x) != route.end() && !can_exit_from(stand))
+        return fail(PlanRule::Stranded, fmt::format("after {} at {} the robot on {} cannot get out",
+                                                    op, where(x), where(stand)));
+    }
     last_op_ = a.op;
     last_stand_ = stand;
     refresh_edge(x);
@@ -301,6 +332,7 @@ class Replay {
   bool bfs_ = false;
   Op last_op_ = Op::Add;  // no block in hand before the first action
   int32_t last_stand_ = kOutside;
+  bool next_carries_ = false;
   std::vector<int32_t> child_begin_, child_, tin_, tout_;
   std::vector<bool> bad_;
   RangeCounter counter_;

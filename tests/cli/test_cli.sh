@@ -236,7 +236,10 @@ check "and back again" [ "$rc" -eq 0 ]
 expect_bad_input "--from with a different size" plan "$DATA/giza.txt" --from "$DATA/tower.txt" -- "must match"
 printf '0 1\n2 3\n' >"$TMP/gap.txt"
 run optimal "$TMP/gap.txt"
-check "optimal finds 6 on [[0,1],[2,3]], below every tree" grep -q 'optimal operations=6 .*best_tree=8' "$TMP/out"
+check "optimal finds 8 on [[0,1],[2,3]] (6 would strand the robot)" grep -q 'optimal operations=8 .*best_tree=8' "$TMP/out"
+printf '1 3\n2 0\n' >"$TMP/below.txt"
+run optimal "$TMP/below.txt"
+check "optimal beats every tree on [[1,3],[2,0]]" grep -q 'optimal operations=8 .*best_tree=10' "$TMP/out"
 run optimal "$DATA/giza.txt"
 check "optimal refuses a large input with exit 2" [ "$rc" -eq 2 ]
 check "and says why" grep -q 'too large' "$TMP/err"

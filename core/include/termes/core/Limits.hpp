@@ -17,7 +17,7 @@ inline constexpr int64_t kMaxStructureBytes = int64_t{256} << 20;
 /// Largest plan file, in bytes.
 inline constexpr int64_t kMaxPlanBytes = int64_t{2} << 30;
 /// Most actions a plan may hold.
-inline constexpr int64_t kMaxPlanActions = int64_t{300} << 20;
+inline constexpr int64_t kMaxPlanActions = int64_t{100} << 20;
 /// Longest explicit route an action may carry, in cells.
 inline constexpr int64_t kMaxRouteLength = int64_t{1} << 20;
 

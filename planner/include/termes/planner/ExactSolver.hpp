@@ -37,7 +37,11 @@ struct ExactResult {
 ///   - add on c when a reachable 4-neighbour n has h(n) == h(c), or c is a
 ///     boundary cell with h(c) == 0 (the robot stands outside);
 ///   - remove from c when h(c) >= 1 and a reachable neighbour n has
-///     h(n) == h(c) - 1, or c is a boundary cell with h(c) == 1.
+///     h(n) == h(c) - 1, or c is a boundary cell with h(c) == 1;
+///   - in both cases the robot must be able to walk out again from n once c
+///     has changed: it fetches every block from the reservoir and ends off
+///     the grid (the checker's `stranded` rule). Without this, [[0,1],[2,3]]
+///     would "cost" 6 with the robot stuck on top; with it, 8.
 ///
 /// Assumption (made, not proved): no cell ever exceeds H, the tallest target
 /// height, i.e. a robot never needs to stand above H - 1, the height it

@@ -12,7 +12,8 @@ namespace termes::planner {
 /// command line prints them from here.
 struct SearchOptions {
   double time_limit_seconds = 1.0;  ///< wall-clock budget, used when iterations == 0
-  int64_t iterations = 0;           ///< moves per thread; > 0 makes the result deterministic
+  int64_t iterations =
+      0;  ///< moves per thread; > 0 (with fixed threads) makes the result deterministic
   uint64_t seed = 1;
   int32_t threads = 0;              ///< 0 = one per hardware thread
   int32_t kick_after = 400;         ///< non-improving moves before a kick
@@ -42,7 +43,8 @@ struct SearchResult {
 /// do), and escapes local optima with kicks of random moves and restarts
 /// from its best tree. Threads are
 /// independent and the best result wins, lowest thread on ties, so a fixed
-/// seed and iteration budget give the same tree every time.
+/// seed, iteration budget and thread count give the same tree every time
+/// (the thread count picks the seed trees, so fix it across machines).
 SearchResult search_tree(const Workspace& ws, const SearchOptions& options,
                          const InnerLoopOptions& inner);
 

@@ -25,6 +25,7 @@ enum class PlanRule {
   Unreachable,        ///< breadth-first search cannot reach the standing cell
   CarryWithoutBlock,  ///< a carry that does not follow a removal made standing on the grid
   CarryRouteStart,    ///< a carry route that does not start where the robot stood
+  Stranded,           ///< after acting on a cell of its own route, the robot cannot get out
   FinalHeightMismatch,
 };
 
