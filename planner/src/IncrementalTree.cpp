@@ -16,6 +16,7 @@ IncrementalTree::IncrementalTree(const Grid& grid, const HeightMap& target,
   lists_.resize(static_cast<size_t>(n));
   shift_.assign(static_cast<size_t>(n), 0);
   mark_.assign(static_cast<size_t>(n) + 1, 0);
+  dirty_.assign(static_cast<size_t>(n) + 1, 0);
   for (int32_t c = 0; c < n; ++c) {
     parent_[c] = parent[c] == kReservoir ? root() : parent[c];
     if (parent_[c] != root()) {
@@ -54,7 +55,7 @@ void IncrementalTree::set_parent(int32_t node, int32_t p) {
   }
 }
 
-void IncrementalTree::recompute(int32_t node) {
+bool IncrementalTree::recompute(int32_t node) {
   kids_.clear();
   Saved saved{node, {}, {}};
   saved.child_shift.fill({kNoChild, 0});
@@ -71,20 +72,45 @@ void IncrementalTree::recompute(int32_t node) {
   }
   cost_ += total_variation(scratch_) - total_variation(lists_[node]);
   saved.list = std::move(lists_[node]);
+  const bool changed = scratch_ != saved.list;
   log_.push_back(std::move(saved));
   lists_[node] = scratch_;
   for (size_t i = 0; i < kids_.size(); ++i) shift_[ch[i]] = kids_[i].shift;
+  if (changed) dirty_[node] = move_;
+  return changed;
 }
 
 void IncrementalTree::recompute_paths(const std::vector<int32_t>& bottom_up, int32_t start_a,
                                       int32_t start_b) {
+  ++move_;
   for (int32_t x : bottom_up) recompute(x);
   // Two paths to S that may merge: recompute the part of b's path below the
-  // merge first, then all of a's, so every node follows its changed children.
+  // merge first, then a's, so every node follows its changed children. The
+  // start nodes changed children and are always recomputed; above them a
+  // node is recomputed only if a child's list changed, and once past the
+  // merge an unchanged node ends the walk (nothing above it can change).
+  auto child_dirty = [&](int32_t x) {
+    for (int32_t c : children_[x])
+      if (c != kNoChild && dirty_[c] == move_) return true;
+    return false;
+  };
   ++stamp_;
   for (int32_t x = start_a; x != root(); x = parent_[x]) mark_[x] = stamp_;
-  for (int32_t x = start_b; x != root() && mark_[x] != stamp_; x = parent_[x]) recompute(x);
-  for (int32_t x = start_a; x != root(); x = parent_[x]) recompute(x);
+  int32_t merge = root();
+  for (int32_t x = start_b; x != root(); x = parent_[x]) {
+    if (mark_[x] == stamp_) {
+      merge = x;
+      break;
+    }
+    if (x == start_b || child_dirty(x)) recompute(x);
+  }
+  bool past_merge = merge == root() && start_b == root();
+  for (int32_t x = start_a; x != root(); x = parent_[x]) {
+    if (x == merge) past_merge = true;
+    const bool must = x == start_a || x == start_b || child_dirty(x);
+    if (must) recompute(x);
+    if (past_merge && !(must && dirty_[x] == move_)) break;
+  }
 }
 
 bool IncrementalTree::random_move(SplitMix64& rng) {

@@ -56,7 +56,8 @@ class IncrementalTree {
 
   int32_t root() const { return grid_.cells(); }
   void set_parent(int32_t node, int32_t p);
-  void recompute(int32_t node);
+  /// Recomputes a node's list; returns whether the list changed.
+  bool recompute(int32_t node);
   void recompute_paths(const std::vector<int32_t>& bottom_up, int32_t start_a, int32_t start_b);
 
   Grid grid_;
@@ -72,6 +73,8 @@ class IncrementalTree {
   std::vector<Reparent> reparents_;
   std::vector<int32_t> mark_;  // scratch: generation stamps for path marking
   int32_t stamp_ = 0;
+  std::vector<int32_t> dirty_;  // move stamp of nodes whose list changed in this move
+  int32_t move_ = 0;
   std::vector<ShiftedList> kids_;
   std::vector<int32_t> focus_;
   std::vector<int32_t> scratch_;
