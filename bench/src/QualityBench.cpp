@@ -78,7 +78,7 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     fmt::print(out, "| {} | {} | {} | {:.3f} |\n", p, median(r), median(s), row_ratios.back());
   }
   const double table1 = median(row_ratios);
-  fmt::print(out, "\nmedian over rows of search/rmst: {:.3f} (target <= 0.75)\n\n", table1);
+  fmt::print(out, "\nmedian over rows of search/rmst: {:.4f} (target <= 0.75)\n\n", table1);
 
   fmt::print(out, "2. 15x15, H15, {} instances per row, search {:.2f} s; ratio search/rmst:\n\n",
              options.instances, T);
@@ -160,11 +160,9 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     }
   }
   fmt::print(out,
-             "of the {} instances where search missed the optimum, a 100x longer search (4 seeds x "
-             "2 threads x "
-             "200000 moves) reaches it on {}; on the other {} no tree we found does (like "
-             "[[0,1],[2,3]], where "
-             "two cells must be each other's stepping stone at different times)\n\n",
+             "of the {} instances where search missed the optimum, a 100x longer search "
+             "(4 seeds x 2 threads x 200000 moves) reaches it on {}; on the other {} no tree "
+             "we found does\n\n",
              gaps.size(), rescued, gaps.size() - static_cast<size_t>(rescued));
 
   fmt::print(out, "4. Scale: 100x100, H15, 50% empty, search 10 s vs rmst:\n");
