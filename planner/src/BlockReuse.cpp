@@ -27,6 +27,11 @@ int64_t tree_depth(const Plan& plan, int32_t cell, std::vector<int32_t>& memo) {
   return memo[cell];
 }
 
+// Cells walked in to stand for `a`: its explicit route, or the tree path.
+int64_t route_length(const Plan& plan, const Action& a, std::vector<int32_t>& memo) {
+  return a.has_route() ? int64_t{a.route_length} : tree_depth(plan, plan.parent[a.cell], memo);
+}
+
 // Shortest legal walk from `from` to `to` on heights h, at most `limit`
 // cells long; empty if there is none.
 std::vector<int32_t> shortest_walk(const Grid& g, const int32_t* h, int32_t from, int32_t to,
@@ -77,9 +82,6 @@ std::vector<int32_t> action_route(const Plan& plan, const Action& a) {
 TravelStats travel_stats(const Plan& plan) {
   TravelStats s;
   std::vector<int32_t> memo(plan.parent.size(), -1);
-  auto length = [&](const Action& a) {
-    return a.has_route() ? int64_t{a.route_length} : tree_depth(plan, plan.parent[a.cell], memo);
-  };
   int64_t out_blocks = 0;
   for (size_t i = 0; i < plan.actions.size(); ++i) {
     const Action& a = plan.actions[i];
@@ -88,12 +90,14 @@ TravelStats travel_stats(const Plan& plan) {
       s.distance += a.route_length - 1;  // from the previous standing cell
     } else {
       ++s.trips;
-      s.distance += length(a);  // in: entering plus the moves to the standing cell
+      s.distance +=
+          route_length(plan, a, memo);  // in: entering plus the moves to the standing cell
     }
     // Out again: back along the route in, or, for a carried block, along the
     // tree path from the standing cell (the way its own route came in).
     if (!next_carries)
-      s.distance += a.carry ? tree_depth(plan, standing_cell(plan, a), memo) : length(a);
+      s.distance +=
+          a.carry ? tree_depth(plan, standing_cell(plan, a), memo) : route_length(plan, a, memo);
     out_blocks += a.op == Op::Add ? 1 : -1;
     if (out_blocks > s.peak_blocks) {
       s.peak_blocks = out_blocks;
@@ -125,9 +129,6 @@ int64_t short_circuit(Plan& plan) {
   int32_t* h = heights.data();
   std::vector<int32_t> prev(static_cast<size_t>(g.cells()), -1);
   std::vector<int32_t> memo(plan.parent.size(), -1);
-  auto length = [&](const Action& a) {
-    return a.has_route() ? int64_t{a.route_length} : tree_depth(plan, plan.parent[a.cell], memo);
-  };
   int64_t chains = 0;
   for (size_t i = 0; i < plan.actions.size(); ++i) {
     const Action a = plan.actions[i];
@@ -137,8 +138,9 @@ int64_t short_circuit(Plan& plan) {
     if (b.op != Op::Add || b.carry) continue;
     const int32_t from = standing_cell(plan, a), to = standing_cell(plan, b);
     if (from == kReservoir || to == kReservoir) continue;
-    // Going back out and in again costs length(a) + length(b) steps.
-    const int64_t round_trip = length(a) + length(b);
+    // Going back out and in again costs route_length(plan, a, memo) + route_length(plan, b, memo)
+    // steps.
+    const int64_t round_trip = route_length(plan, a, memo) + route_length(plan, b, memo);
     const std::vector<int32_t> walk = shortest_walk(g, h, from, to, round_trip, prev);
     if (walk.empty() || static_cast<int64_t>(walk.size()) - 1 >= round_trip) continue;
     b.route_offset = static_cast<int32_t>(plan.route_cells.size());

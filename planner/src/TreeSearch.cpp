@@ -41,9 +41,13 @@ ThreadResult run_thread(const Workspace& ws, const SearchOptions& options,
   const auto start = Clock::now();
   double temperature = options.start_temperature;
   for (int64_t it = 0;; ++it) {
+    if (options.iterations > 0 && it >= options.iterations) {
+      best.iterations = it;
+      break;
+    }
     if ((it & 63) == 0) {
       const auto now = Clock::now();
-      if (options.iterations > 0 ? it >= options.iterations : now >= deadline) {
+      if (options.iterations == 0 && now >= deadline) {
         best.iterations = it;
         break;
       }
@@ -54,9 +58,6 @@ ThreadResult run_thread(const Workspace& ws, const SearchOptions& options,
               ? static_cast<double>(it) / static_cast<double>(options.iterations)
               : std::chrono::duration<double>(now - start).count() / options.time_limit_seconds;
       temperature = options.start_temperature * std::max(0.0, 1.0 - progress);
-    } else if (options.iterations > 0 && it >= options.iterations) {
-      best.iterations = it;
-      break;
     }
     if (!tree.random_move(rng)) continue;
     const int64_t delta = tree.cost() - current;

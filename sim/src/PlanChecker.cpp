@@ -258,25 +258,6 @@ class Replay {
     return std::nullopt;
   }
 
-  // Breadth-first search from `from` to any boundary cell a robot can step off.
-  bool can_exit_from(int32_t from) const {
-    std::vector<bool> seen(static_cast<size_t>(g_.cells()), false);
-    std::vector<int32_t> queue{from};
-    seen[from] = true;
-    int32_t nb[4];
-    for (size_t i = 0; i < queue.size(); ++i) {
-      const int32_t v = queue[i];
-      if (g_.is_boundary(v) && WorldRules::can_enter(h_[v])) return true;
-      const int k = g_.neighbours(v, nb);
-      for (int j = 0; j < k; ++j)
-        if (!seen[nb[j]] && WorldRules::can_step(h_[v], h_[nb[j]])) {
-          seen[nb[j]] = true;
-          queue.push_back(nb[j]);
-        }
-    }
-    return false;
-  }
-
   std::optional<PlanViolation> apply(const Action& a) {
     const int32_t x = a.cell;
     const char* op = a.op == Op::Add ? "+" : "-";
@@ -314,7 +295,9 @@ class Replay {
     // it carries the block on to the next action.
     if (a.has_route() && stand != kOutside && !next_carries_) {
       const auto route = plan_.route(a);
-      if (std::find(route.begin(), route.end(), x) != route.end() && !can_exit_from(stand))
+      // Steps are symmetric, so it can get out iff it is reachable from outside.
+      if (std::find(route.begin(), route.end(), x) != route.end() &&
+          !reachable_cells(g_, h_)[stand])
         return fail(PlanRule::Stranded, fmt::format("after {} at {} the robot on {} cannot get out",
                                                     op, where(x), where(stand)));
     }
