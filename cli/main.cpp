@@ -15,6 +15,7 @@
 #include "termes/core/InputError.hpp"
 #include "termes/core/PlanFile.hpp"
 #include "termes/core/RandomStructure.hpp"
+#include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/BlockReuse.hpp"
 #include "termes/planner/ExactSolver.hpp"
@@ -22,6 +23,7 @@
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
 #include "termes/sim/PlanChecker.hpp"
+#include "termes/sim/ScheduleChecker.hpp"
 
 #ifndef TERMES_DATA_DIR
 #define TERMES_DATA_DIR "data"
@@ -174,6 +176,19 @@ int run_check(const std::string& path, const std::string& reachability) {
   return 0;
 }
 
+int run_check_schedule(const std::string& path) {
+  const Schedule schedule = read_schedule(path);
+  const auto result = sim::check_schedule(schedule);
+  if (!result.ok()) {
+    fmt::print("illegal: {}\n", result.message());
+    return kExitViolation;
+  }
+  fmt::print("legal: makespan={} operations={} robots={} events={} start={}\n", result.makespan,
+             result.operations, schedule.robots, schedule.events.size(),
+             schedule.initial ? "initial" : "empty");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,6 +241,13 @@ int main(int argc, char** argv) {
   check->add_option("--reachability", reachability, "BFS reachability check: auto, always or never")
       ->check(CLI::IsMember({"auto", "always", "never"}))
       ->capture_default_str();
+
+  std::string schedule_path;
+  auto* check_sched = app.add_subcommand(
+      "check-schedule",
+      "Check a multi-robot schedule: exit 0 if legal, 1 with the first violation");
+  check_sched->add_option("schedule", schedule_path, "termes-schedule/1 JSON file ('-' = stdin)")
+      ->required();
 
   bench::BenchOptions bench_options{TERMES_DATA_DIR, true};
   std::string table;
@@ -295,6 +317,7 @@ int main(int argc, char** argv) {
   try {
     if (*plan) return run_plan(plan_args);
     if (*check) return run_check(check_path, reachability);
+    if (*check_sched) return run_check_schedule(schedule_path);
     if (*benchc) {
       bench_options.check = !bench_no_check;
       if (table == "table1") return bench::run_table1(std::cout, bench_options);

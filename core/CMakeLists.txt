@@ -6,6 +6,8 @@ add_library(termes_core
   src/Plan.cpp
   src/PlanFile.cpp
   src/RandomStructure.cpp
+  src/Schedule.cpp
+  src/ScheduleFile.cpp
   src/StructureFile.cpp)
 add_library(termes::core ALIAS termes_core)
 target_include_directories(termes_core PUBLIC include)

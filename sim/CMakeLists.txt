@@ -2,6 +2,7 @@
 # core only: it must not know how the planner makes plans.
 add_library(termes_sim
   src/PlanChecker.cpp
+  src/ScheduleChecker.cpp
   src/WorldRules.cpp)
 add_library(termes::sim ALIAS termes_sim)
 target_include_directories(termes_sim PUBLIC include)

@@ -13,7 +13,9 @@ add_executable(termes_tests
   test_exact_solver.cpp
   test_tree_search.cpp
   test_lower_bounds.cpp
-  test_reuse_and_reconfiguration.cpp)
+  test_reuse_and_reconfiguration.cpp
+  test_schedule_file.cpp
+  test_schedule_checker.cpp)
 target_link_libraries(termes_tests PRIVATE termes::planner termes::sim GTest::gtest GTest::gmock GTest::gtest_main
   fmt::fmt termes_warnings)
 target_include_directories(termes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

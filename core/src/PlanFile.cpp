@@ -1,6 +1,5 @@
 #include "termes/core/PlanFile.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -13,25 +12,12 @@
 #include "termes/core/JsonCursor.hpp"
 #include "termes/core/Limits.hpp"
 
+#include "JsonAppend.hpp"
+
 namespace termes {
 
-namespace {
-
-void append_int(std::string& out, int64_t v) {
-  char buf[24];
-  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, p);
-}
-
-void append_cell(std::string& out, const Grid& g, int32_t cell) {
-  out += '[';
-  append_int(out, g.row(cell));
-  out += ',';
-  append_int(out, g.col(cell));
-  out += ']';
-}
-
-}  // namespace
+using detail::append_cell;
+using detail::append_int;
 
 void append_matrix_json(std::string& out, const HeightMap& m) {
   out += '[';

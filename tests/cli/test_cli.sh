@@ -143,6 +143,48 @@ expect_bad_input "check of a missing plan file" check "$TMP/no_such_plan.json" -
 head -c 500 "$PLAN" >"$TMP/truncated.json"
 expect_bad_input "check of a truncated plan" check "$TMP/truncated.json" -- "$TMP/truncated.json"
 
+# --- check-schedule ----------------------------------------------------------------
+STAIR="$DATA/schedules/staircase.json"
+run check-schedule "$STAIR"
+if [ "$rc" -eq 0 ] && grep -q '^legal: makespan=14 operations=6 robots=2 ' "$TMP/out"; then
+  pass "check-schedule accepts the bundled staircase"
+else
+  fail "check-schedule accepts the bundled staircase (exit $rc: $(cat "$TMP/out" "$TMP/err"))"
+fi
+run check-schedule "$DATA/schedules/reconfigure.json"
+check "check-schedule accepts a schedule with an initial state" grep -q '^legal: .*start=initial' "$TMP/out"
+"$TERMES" check-schedule - <"$STAIR" >"$TMP/out" 2>"$TMP/err"
+rc=$?
+check "check-schedule - reads a schedule from stdin" [ "$rc" -eq 0 ]
+# Robot 1 enters the cell robot 0 moves onto: a legal file, an illegal schedule.
+sed 's/^\[3,1,"enter",0,0,1\]/[3,1,"enter",0,1,1]/' "$STAIR" >"$TMP/collide.json"
+run check-schedule "$TMP/collide.json"
+if [ "$rc" -eq 1 ] && grep -qxF 'illegal: tick 3 robot 1: collision: robot 0 also arrives on (0, 1)' "$TMP/out"; then
+  pass "check-schedule rejects a collision with exit 1, naming tick, robot and rule"
+else
+  fail "check-schedule rejects a collision with exit 1 (exit $rc: $(cat "$TMP/out" "$TMP/err"))"
+fi
+sed 's/"makespan":14/"makespan":15/' "$STAIR" >"$TMP/long.json"
+run check-schedule "$TMP/long.json"
+check "check-schedule rejects a wrong makespan with exit 1" [ "$rc" -eq 1 ]
+check "and names the rule" grep -q '^illegal: tick 14: makespan-mismatch: ' "$TMP/out"
+sed 's/^\[3,1,"enter",0,0,1\]/[2,1,"enter",0,0,1]/' "$STAIR" >"$TMP/unsorted.json"
+expect_bad_input "check-schedule of unsorted events" check-schedule "$TMP/unsorted.json" -- \
+  "unsorted.json:10:20: events[5]: (tick 2, robot 1) comes after (tick 3, robot 0)"
+sed 's/^\[3,1,"enter",0,0,1\]/[3,0,"enter",0,0,1]/' "$STAIR" >"$TMP/twice.json"
+expect_bad_input "check-schedule of two events for one robot in one tick" check-schedule "$TMP/twice.json" -- \
+  "twice.json:10:20: events[5]: a second event for robot 0 at tick 3"
+sed 's/"move"/"hop"/' "$STAIR" >"$TMP/hop.json"
+expect_bad_input "check-schedule of an unknown action" check-schedule "$TMP/hop.json" -- \
+  'hop.json:9:11: events[4][2]: unknown action "hop"'
+sed 's/"robots":2/"robots":1/' "$STAIR" >"$TMP/robots.json"
+expect_bad_input "check-schedule of a robot id out of range" check-schedule "$TMP/robots.json" -- \
+  "robots.json:6:5: events[1][1]: robot 1 is outside [0, 1) robots"
+expect_bad_input "check-schedule of a missing file" check-schedule "$TMP/no_such_schedule.json" -- \
+  "$TMP/no_such_schedule.json"
+expect_bad_input "check-schedule of a plan file" check-schedule "$PLAN" -- \
+  'unsupported format "termes-plan/1"'
+
 # --- bad structure files ------------------------------------------------------
 expect_bad_input "missing structure file" plan "$TMP/no_such_file.txt" -- "$TMP/no_such_file.txt"
 printf '1 2\n3 -4\n' >"$TMP/negative.txt"
@@ -178,7 +220,7 @@ else
 fi
 
 # --- help -----------------------------------------------------------------------
-for sub in plan check bench generate optimal; do
+for sub in plan check check-schedule bench generate optimal; do
   run "$sub" --help
   if [ "$rc" -eq 0 ] && grep -q 'Usage' "$TMP/out"; then
     pass "$sub --help"

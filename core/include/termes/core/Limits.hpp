@@ -20,5 +20,14 @@ inline constexpr int64_t kMaxPlanBytes = int64_t{2} << 30;
 inline constexpr int64_t kMaxPlanActions = int64_t{100} << 20;
 /// Longest explicit route an action may carry, in cells.
 inline constexpr int64_t kMaxRouteLength = int64_t{1} << 20;
+/// Largest multi-robot schedule file, in bytes.
+inline constexpr int64_t kMaxScheduleBytes = int64_t{2} << 30;
+/// Most events a schedule may hold (each is one robot's action in one tick).
+inline constexpr int64_t kMaxScheduleEvents = int64_t{100} << 20;
+/// Most robots a schedule may name.
+inline constexpr int32_t kMaxRobots = int32_t{1} << 16;
+/// Longest makespan a schedule may claim, in ticks. Empty ticks cost the
+/// checker nothing, so this only keeps tick arithmetic far from overflow.
+inline constexpr int64_t kMaxMakespan = int64_t{1} << 40;
 
 }  // namespace termes::limits

@@ -1,0 +1,28 @@
+#pragma once
+// Internal to termes_core: the small text appenders that every JSON writer
+// shares, so plan and schedule files spell numbers and cells the same way.
+#include <charconv>
+#include <cstdint>
+#include <string>
+
+#include "termes/core/HeightMap.hpp"
+
+namespace termes::detail {
+
+/// Appends `v` in decimal, without the locale or allocation of fmt/iostreams.
+inline void append_int(std::string& out, int64_t v) {
+  char buf[24];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, p);
+}
+
+/// Appends a linear cell of `g` as `[row,col]`.
+inline void append_cell(std::string& out, const Grid& g, int32_t cell) {
+  out += '[';
+  append_int(out, g.row(cell));
+  out += ',';
+  append_int(out, g.col(cell));
+  out += ']';
+}
+
+}  // namespace termes::detail
