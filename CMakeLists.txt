@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(TERMES_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(TERMES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TERMES_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(TERMES_WITH_DDS "Build the Fast DDS fleet: idl types, coordinator and agent nodes" ON)
 
 add_library(termes_warnings INTERFACE)
 target_compile_options(termes_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -32,6 +33,10 @@ find_package(Threads REQUIRED)
 add_subdirectory(core)
 add_subdirectory(planner)
 add_subdirectory(sim)
+add_subdirectory(coordinator)
+if(TERMES_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
+  add_subdirectory(idl)
+endif()
 add_subdirectory(bench)
 add_subdirectory(cli)
 

@@ -11,6 +11,7 @@ add_library(termes_planner
   src/Planner.cpp
   src/RootedTree.cpp
   src/SpanningTrees.cpp
+  src/TaskGraph.cpp
   src/TowerByTower.cpp
   src/TreeSearch.cpp
   src/TreeKind.cpp

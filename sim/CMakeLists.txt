@@ -7,3 +7,10 @@ add_library(termes_sim
 add_library(termes::sim ALIAS termes_sim)
 target_include_directories(termes_sim PUBLIC include)
 target_link_libraries(termes_sim PUBLIC termes::core PRIVATE fmt::fmt termes_warnings)
+
+# termes_simulator: a team of robots run in ticks by the coordinator core. A
+# separate library, so that the checkers above stay blind to the coordinator.
+add_library(termes_simulator src/Simulator.cpp)
+add_library(termes::simulator ALIAS termes_simulator)
+target_include_directories(termes_simulator PUBLIC include)
+target_link_libraries(termes_simulator PUBLIC termes::coordinator termes::core PRIVATE termes_warnings)

@@ -15,8 +15,10 @@ add_executable(termes_tests
   test_lower_bounds.cpp
   test_reuse_and_reconfiguration.cpp
   test_schedule_file.cpp
+  test_task_graph.cpp
+  test_coordinator.cpp
   test_schedule_checker.cpp)
-target_link_libraries(termes_tests PRIVATE termes::planner termes::sim GTest::gtest GTest::gmock GTest::gtest_main
+target_link_libraries(termes_tests PRIVATE termes::planner termes::sim termes::simulator GTest::gtest GTest::gmock GTest::gtest_main
   fmt::fmt termes_warnings)
 target_include_directories(termes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(termes_tests PRIVATE TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -25,3 +27,8 @@ gtest_discover_tests(termes_tests DISCOVERY_TIMEOUT 60)
 # The command line, end to end: exit codes, messages, files.
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:termes> ${PROJECT_SOURCE_DIR}/data)
+
+# The DDS fleet: real participants on a loopback-only profile.
+if(TERMES_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
+  add_subdirectory(dds)
+endif()

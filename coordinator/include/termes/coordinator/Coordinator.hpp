@@ -1,0 +1,107 @@
+#pragma once
+#include <cstdint>
+#include <deque>
+#include <queue>
+#include <vector>
+
+#include "termes/coordinator/Reservations.hpp"
+#include "termes/coordinator/TripPlanner.hpp"
+#include "termes/core/Plan.hpp"
+#include "termes/core/Schedule.hpp"
+#include "termes/planner/TaskGraph.hpp"
+
+namespace termes::coordinator {
+
+/// Tuning of the coordinator core.
+struct CoordinatorOptions {
+  /// Search effort per trip before falling back to waiting for a quiet grid.
+  int64_t max_expansions = 200'000;
+  /// Ready tasks, most urgent first, that a free robot tries before it
+  /// takes the one whose trip ends first.
+  int32_t candidates = 4;
+};
+
+/// Counters the coordinator keeps while it runs.
+struct CoordinatorStats {
+  int64_t trips = 0;
+  int64_t quiet_waits = 0;  ///< trips whose search ran out and waited for an empty grid
+  int64_t expansions = 0;
+  int64_t reassignments = 0;  ///< unfinished tasks returned to the ready set by a departure
+  int64_t idle_ticks = 0;     ///< robot-ticks in the reservoir with no ready task to take
+};
+
+/// The coordinator core, free of middleware: list scheduling of the task
+/// DAG with critical-path priority, and conflict-free trips planned in space
+/// and time. Drive it one tick at a time with step().
+///
+/// Allocation: a robot back in the reservoir continues its task, or takes
+/// the ready task of highest priority, so faster robots do more. A task is
+/// ready once every predecessor has all its trips planned: the trip planner
+/// then sees their promised actions in the height timeline and cannot act
+/// before the cells it needs are right.
+///
+/// Why this cannot deadlock: a robot only leaves the reservoir with a whole
+/// trip, out and back, that conflicts with no promise made before it, and
+/// promises are never revised. Waiting happens in the reservoir, where
+/// nobody collides, or on cells the waiting robot has reserved. A head-on
+/// meeting on a one-lane ramp is never planned, because the later robot's
+/// trip is searched around the earlier one's. And a trip always exists:
+/// from the time every promised trip is over (Reservations::quiet_from) the
+/// grid is empty and static, and since every task DAG predecessor of the
+/// trip has been planned and no successor has, the cells of its plan route
+/// hold exactly their heights at that step of the sequential plan
+/// (TaskGraph), so the plan's own walk is legal then.
+class Coordinator {
+ public:
+  Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
+
+  /// A robot joins in the reservoir, free from the current tick. Returns its id.
+  int32_t add_robot();
+  /// The robot leaves the next time it is back in the reservoir; the rest of
+  /// its task, if any, goes back to the ready set.
+  void remove_robot(int32_t robot);
+
+  /// Plans and returns what every robot does in tick now(), sorted by robot,
+  /// then advances time by one tick.
+  std::vector<ScheduleEvent> step();
+
+  /// Every action is done and every robot is back in the reservoir.
+  bool finished() const;
+  int64_t now() const { return now_; }
+  /// The heights at the start of tick now().
+  const HeightMap& heights() const { return heights_; }
+  int32_t robots_ever() const { return static_cast<int32_t>(robots_.size()); }
+  int32_t robots_active() const;
+  const CoordinatorStats& stats() const { return stats_; }
+  int64_t trips_left() const { return static_cast<int64_t>(graph_.trips.size()) - trips_planned_; }
+
+ private:
+  struct Robot {
+    bool active = true;
+    bool leaving = false;
+    int32_t task = -1;                 ///< the task it works on, or -1
+    int64_t free_from = 0;             ///< time it is back in the reservoir
+    std::deque<ScheduleEvent> events;  ///< of its current trip, still to come
+  };
+  struct TaskState {
+    int32_t next_trip = 0;  ///< trips of the task already planned
+    int32_t waiting_for = 0;
+  };
+  void assign(int32_t robot);
+  PlannedTrip plan_for(int32_t robot, int32_t task) const;
+  void commit(int32_t robot, int32_t task, const PlannedTrip& trip);
+  void push_ready(int32_t task);
+
+  const planner::TaskGraph& graph_;
+  CoordinatorOptions options_;
+  Reservations table_;
+  HeightMap heights_;
+  int64_t now_ = 0;
+  std::vector<Robot> robots_;
+  std::vector<TaskState> tasks_;
+  std::priority_queue<std::pair<int64_t, int32_t>> ready_;  // (priority, -task)
+  int64_t trips_planned_ = 0;
+  CoordinatorStats stats_;
+};
+
+}  // namespace termes::coordinator

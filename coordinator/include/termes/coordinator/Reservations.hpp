@@ -1,0 +1,61 @@
+#pragma once
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "termes/core/HeightMap.hpp"
+
+namespace termes::coordinator {
+
+/// Robot id meaning "nobody".
+inline constexpr int32_t kNobody = -1;
+
+/// The space-time reservation table: for every cell, which robot stands on
+/// it at which time, and the cell's height as a function of time, built
+/// from every block action already promised. Time t is the start of tick t.
+/// New block actions only ever go after every promised use of their cell
+/// (last_use), so a reserved walk never sees a height other than the one it
+/// was planned against.
+class Reservations {
+ public:
+  Reservations(Grid grid, const HeightMap& start);
+
+  const Grid& grid() const { return grid_; }
+  /// Height of `cell` at the start of tick `time`, counting promised actions.
+  int32_t height(int32_t cell, int64_t time) const;
+  /// The robot on `cell` at the start of tick `time`, or kNobody.
+  int32_t occupant(int32_t cell, int64_t time) const;
+  /// True if a block action on `cell` at tick `time - 1` or `time` forbids
+  /// anyone from standing there at `time`.
+  bool acted_around(int32_t cell, int64_t time) const;
+  /// Latest time at which a promised walk or action depends on `cell`'s height.
+  int64_t last_use(int32_t cell) const { return last_use_[cell]; }
+  /// From this time on, every promised trip is over: the grid is empty and
+  /// the heights no longer change.
+  int64_t quiet_from() const { return quiet_from_; }
+
+  void reserve_position(int32_t robot, int32_t cell, int64_t time);
+  /// Promises a block action on `cell` at tick `tick`; requires tick > last_use(cell).
+  void reserve_action(int32_t cell, int64_t tick, int32_t delta);
+  void extend_quiet_from(int64_t time);
+  /// Drops what lies before `time`; queries about earlier times are then invalid.
+  void forget_before(int64_t time);
+
+ private:
+  struct Stay {
+    int64_t time;
+    int32_t robot;
+  };
+  struct Change {
+    int64_t tick;
+    int32_t height_after;
+  };
+  Grid grid_;
+  std::vector<int32_t> base_;                 // heights before every change still listed
+  std::vector<std::vector<Stay>> stays_;      // per cell, sorted by time
+  std::vector<std::vector<Change>> changes_;  // per cell, sorted by tick
+  std::vector<int64_t> last_use_;
+  int64_t quiet_from_ = 0;
+};
+
+}  // namespace termes::coordinator

@@ -1,0 +1,45 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "termes/coordinator/Reservations.hpp"
+#include "termes/core/Plan.hpp"
+#include "termes/core/Schedule.hpp"
+
+namespace termes::coordinator {
+
+/// One block action for one robot, to be turned into a trip.
+struct TripRequest {
+  int32_t robot = 0;
+  Op op = Op::Add;
+  int32_t cell = 0;
+  int64_t earliest = 0;  ///< the robot leaves the reservoir no earlier than this
+};
+
+/// A whole trip, reservoir to reservoir, free of conflicts with every
+/// promise in the table it was planned against.
+struct PlannedTrip {
+  std::vector<ScheduleEvent> events;  ///< in tick order; waits are implicit
+  int64_t action_tick = 0;
+  int64_t end = 0;                ///< time the robot is back off-grid
+  int64_t expansions = 0;         ///< search effort, for the coordinator's statistics
+  bool waited_for_quiet = false;  ///< the search gave up and the trip starts at quiet_from()
+};
+
+/// Space-time A* over (cell or reservoir, time, acted yet) against the
+/// reservation table, minimising the time the robot is back off-grid. The
+/// robot may take any legal walk on the heights as they will be, wait on a
+/// cell, or wait off-grid, where nobody collides. Past quiet_from() the world
+/// is static, so states there are merged across time and the search is
+/// finite. If `max_expansions` runs out it plans again from quiet_from(),
+/// which always succeeds when the trip is legal on the heights the world
+/// settles to. Returns nullopt only if it is not.
+std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
+                                     int64_t max_expansions);
+
+/// Writes the trip into the table: the robot's cells at every time, and its
+/// block action.
+void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time);
+
+}  // namespace termes::coordinator

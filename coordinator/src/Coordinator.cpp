@@ -1,0 +1,144 @@
+#include "termes/coordinator/Coordinator.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace termes::coordinator {
+
+namespace {
+// How often the reservation table drops the past.
+constexpr int64_t kForgetEvery = 64;
+}  // namespace
+
+Coordinator::Coordinator(const Plan& plan, const planner::TaskGraph& graph,
+                         CoordinatorOptions options)
+    : graph_(graph),
+      options_(options),
+      table_(plan.workspace, plan.start()),
+      heights_(plan.start()),
+      tasks_(graph.tasks.size()) {
+  for (size_t t = 0; t < graph.tasks.size(); ++t) {
+    tasks_[t].waiting_for = graph.predecessor_count[t];
+    if (tasks_[t].waiting_for == 0) push_ready(static_cast<int32_t>(t));
+  }
+}
+
+int32_t Coordinator::add_robot() {
+  Robot r;
+  r.free_from = now_;
+  robots_.push_back(std::move(r));
+  return static_cast<int32_t>(robots_.size() - 1);
+}
+
+void Coordinator::remove_robot(int32_t robot) {
+  if (robot < 0 || robot >= robots_ever() || !robots_[robot].active)
+    throw std::invalid_argument("remove_robot: no such active robot");
+  robots_[robot].leaving = true;
+}
+
+int32_t Coordinator::robots_active() const {
+  return static_cast<int32_t>(
+      std::count_if(robots_.begin(), robots_.end(), [](const Robot& r) { return r.active; }));
+}
+
+bool Coordinator::finished() const {
+  if (trips_planned_ < static_cast<int64_t>(graph_.trips.size())) return false;
+  return std::all_of(robots_.begin(), robots_.end(),
+                     [&](const Robot& r) { return r.free_from <= now_; });
+}
+
+void Coordinator::push_ready(int32_t task) { ready_.emplace(graph_.tasks[task].priority, -task); }
+
+PlannedTrip Coordinator::plan_for(int32_t robot, int32_t task) const {
+  const planner::Task& t = graph_.tasks[task];
+  const planner::Trip& trip = graph_.trips[t.first_trip + tasks_[task].next_trip];
+  auto planned =
+      plan_trip(table_, TripRequest{robot, trip.op, trip.cell, now_}, options_.max_expansions);
+  if (!planned)
+    throw std::logic_error("coordinator: no legal trip even on the quiet grid; is the plan legal?");
+  return *planned;
+}
+
+void Coordinator::commit(int32_t robot, int32_t task, const PlannedTrip& planned) {
+  Robot& r = robots_[robot];
+  r.task = task;
+  reserve_trip(table_, robot, planned, now_);
+  stats_.trips++;
+  if (planned.waited_for_quiet) stats_.quiet_waits++;
+  r.events.assign(planned.events.begin(), planned.events.end());
+  r.free_from = planned.end;
+  ++trips_planned_;
+  TaskState& ts = tasks_[task];
+  if (++ts.next_trip == graph_.tasks[task].trip_count) {
+    // The whole task is promised: its successors may now be planned against it.
+    for (int32_t s : graph_.successors_of(task))
+      if (--tasks_[s].waiting_for == 0) push_ready(s);
+    r.task = -1;
+  }
+}
+
+void Coordinator::assign(int32_t robot) {
+  Robot& r = robots_[robot];
+  if (r.task >= 0) {
+    const PlannedTrip trip = plan_for(robot, r.task);
+    stats_.expansions += trip.expansions;
+    commit(robot, r.task, trip);
+    return;
+  }
+  // Try the few most urgent ready tasks and take the one whose trip ends
+  // first: a robot should not queue behind a busy cell while other urgent
+  // work could start now. Ties go to the more urgent task.
+  std::vector<int32_t> candidates;
+  while (!ready_.empty() && static_cast<int32_t>(candidates.size()) < options_.candidates) {
+    candidates.push_back(-ready_.top().second);
+    ready_.pop();
+  }
+  if (candidates.empty()) {
+    stats_.idle_ticks++;
+    return;
+  }
+  size_t best = 0;
+  PlannedTrip best_trip;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    PlannedTrip trip = plan_for(robot, candidates[i]);
+    stats_.expansions += trip.expansions;
+    if (i == 0 || trip.end < best_trip.end) {
+      best = i;
+      best_trip = std::move(trip);
+    }
+  }
+  for (size_t i = 0; i < candidates.size(); ++i)
+    if (i != best) push_ready(candidates[i]);
+  commit(robot, candidates[best], best_trip);
+}
+
+std::vector<ScheduleEvent> Coordinator::step() {
+  for (int32_t k = 0; k < robots_ever(); ++k) {
+    Robot& r = robots_[k];
+    if (!r.active || r.free_from > now_) continue;
+    if (r.leaving) {
+      r.active = false;
+      if (r.task >= 0) {  // the rest of its task goes to whoever is free next
+        push_ready(r.task);
+        r.task = -1;
+        stats_.reassignments++;
+      }
+      continue;
+    }
+    assign(k);
+  }
+  std::vector<ScheduleEvent> out;
+  for (Robot& r : robots_) {
+    if (r.events.empty() || r.events.front().tick != now_) continue;
+    const ScheduleEvent e = r.events.front();
+    r.events.pop_front();
+    if (e.action == RobotAction::Place) heights_.data()[e.cell] += 1;
+    if (e.action == RobotAction::Remove) heights_.data()[e.cell] -= 1;
+    out.push_back(e);
+  }
+  ++now_;
+  if (now_ % kForgetEvery == 0) table_.forget_before(now_ - 1);
+  return out;
+}
+
+}  // namespace termes::coordinator

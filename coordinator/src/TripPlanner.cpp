@@ -1,0 +1,255 @@
+#include "termes/coordinator/TripPlanner.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <queue>
+#include <unordered_map>
+
+namespace termes::coordinator {
+
+namespace {
+
+constexpr int32_t kOff = -1;  // the robot is in the reservoir
+enum class Step : int8_t { Start, Wait, Enter, Move, Act, Exit };
+
+int32_t boundary_distance(const Grid& g, int32_t cell) {
+  const int32_t r = g.row(cell), c = g.col(cell);
+  return std::min({r, c, g.rows - 1 - r, g.cols - 1 - c});
+}
+
+struct Node {
+  int64_t time;
+  int32_t cell;
+  int32_t parent;
+  int8_t acted;
+  Step step;
+  int32_t on_grid = 0;  ///< ticks spent on the grid so far: the tie-breaking cost
+};
+
+class Search {
+ public:
+  Search(const Reservations& table, const TripRequest& req)
+      : t_(table), g_(table.grid()), req_(req), delta_(req.op == Op::Add ? 1 : -1) {
+    outside_ok_ = g_.is_boundary(req.cell);
+    int32_t nb[4];
+    const int k = g_.neighbours(req.cell, nb);
+    best_nb_ = g_.rows + g_.cols;
+    for (int i = 0; i < k; ++i) best_nb_ = std::min(best_nb_, boundary_distance(g_, nb[i]));
+    min_in_ = outside_ok_ ? 0 : 1 + best_nb_;
+    action_from_ = table.last_use(req.cell) + 1;
+  }
+
+  int64_t min_in() const { return min_in_; }
+  int64_t action_from() const { return action_from_; }
+
+  std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions) {
+    nodes_.clear();
+    seen_.clear();
+    open_ = {};
+    t0_ = start;
+    quiet_ = std::max({t_.quiet_from(), action_from_, start});
+    push(Node{start, kOff, -1, 0, Step::Start});
+    int64_t expansions = 0;
+    while (!open_.empty()) {
+      const auto [f, on_grid, neg_time, id] = open_.top();
+      open_.pop();
+      const Node n = nodes_[id];
+      const Best& b = seen_[key(n)];
+      if (b.closed || b.time != n.time || b.on_grid != n.on_grid) continue;  // stale
+      seen_[key(n)].closed = true;
+      if (n.cell == kOff && n.acted) return build(id, expansions);
+      if (++expansions > max_expansions) return std::nullopt;
+      expand(id, n);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  int32_t height(int32_t cell, int64_t time, bool acted) const {
+    return t_.height(cell, time) + (acted && cell == req_.cell ? delta_ : 0);
+  }
+  // Nobody else may be on `cell` at `time`, and no block action forbids it.
+  bool free_at(int32_t cell, int64_t time) const {
+    const int32_t o = t_.occupant(cell, time);
+    return (o == kNobody || o == req_.robot) && !t_.acted_around(cell, time);
+  }
+  bool can_act(int32_t stand_height, int64_t tick) const {
+    if (tick < action_from_) return false;
+    const int32_t target = t_.height(req_.cell, tick);
+    const bool legal =
+        req_.op == Op::Add ? stand_height == target : target >= 1 && stand_height == target - 1;
+    return legal && t_.occupant(req_.cell, tick) == kNobody &&
+           t_.occupant(req_.cell, tick + 1) == kNobody;
+  }
+  int64_t heuristic(int32_t cell, bool acted) const {
+    if (cell == kOff) return acted ? 0 : outside_ok_ ? 1 : min_in_ + 1 + best_nb_ + 1;
+    const int64_t out = boundary_distance(g_, cell) + 1;
+    if (acted) return out;
+    const int64_t man =
+        std::abs(g_.row(cell) - g_.row(req_.cell)) + std::abs(g_.col(cell) - g_.col(req_.cell));
+    int64_t h = std::max<int64_t>(man - 1, 0) + 1 + best_nb_ + 1;
+    if (outside_ok_) h = std::min(h, out + 1);
+    return h;
+  }
+  // States after the world goes quiet are merged across time: arriving
+  // earlier at a static world is never worse.
+  uint64_t key(const Node& n) const {
+    const int64_t layer = std::min(n.time, quiet_) - t0_;
+    return (static_cast<uint64_t>(layer) * 2 + static_cast<uint64_t>(n.acted)) *
+               static_cast<uint64_t>(g_.cells() + 1) +
+           static_cast<uint64_t>(n.cell + 1);
+  }
+  // Costs are lexicographic: the time the robot is back first, then the
+  // ticks it spends on the grid, so that it waits in the reservoir, where it
+  // blocks nobody, rather than on a cell.
+  void push(Node n) {
+    const auto parent_on_grid = n.parent >= 0 ? nodes_[n.parent].on_grid : 0;
+    const bool was_on = n.parent >= 0 && nodes_[n.parent].cell != kOff;
+    n.on_grid = parent_on_grid + (was_on ? 1 : 0);
+    auto [it, fresh] = seen_.try_emplace(key(n), Best{n.time, n.on_grid, false});
+    if (!fresh) {
+      Best& b = it->second;
+      if (b.closed || std::pair(b.time, b.on_grid) <= std::pair(n.time, n.on_grid)) return;
+      b.time = n.time;
+      b.on_grid = n.on_grid;
+    }
+    nodes_.push_back(n);
+    const int64_t f = (n.time - t0_) + heuristic(n.cell, n.acted);
+    open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
+  }
+  void expand(int32_t id, const Node& n) {
+    const int64_t t = n.time;
+    if (n.cell == kOff) {
+      if (t < quiet_) push(Node{t + 1, kOff, id, n.acted, Step::Wait});
+      if (!n.acted && outside_ok_ && can_act(0, t)) push(Node{t + 1, kOff, id, 1, Step::Act});
+      // Enter along the boundary.
+      const auto try_enter = [&](int32_t b) {
+        if (WorldEntry(height(b, t, n.acted)) && free_at(b, t + 1))
+          push(Node{t + 1, b, id, n.acted, Step::Enter});
+      };
+      for (int32_t c = 0; c < g_.cols; ++c) {
+        try_enter(g_.index(0, c));
+        if (g_.rows > 1) try_enter(g_.index(g_.rows - 1, c));
+      }
+      for (int32_t r = 1; r + 1 < g_.rows; ++r) {
+        try_enter(g_.index(r, 0));
+        if (g_.cols > 1) try_enter(g_.index(r, g_.cols - 1));
+      }
+      return;
+    }
+    const int32_t here = height(n.cell, t, n.acted);
+    if (free_at(n.cell, t + 1)) {
+      push(Node{t + 1, n.cell, id, n.acted, Step::Wait});
+      if (!n.acted && g_.adjacent(n.cell, req_.cell) && can_act(here, t))
+        push(Node{t + 1, n.cell, id, 1, Step::Act});
+    }
+    if (g_.is_boundary(n.cell) && WorldEntry(here))
+      push(Node{t + 1, kOff, id, n.acted, Step::Exit});
+    int32_t nb[4];
+    const int k = g_.neighbours(n.cell, nb);
+    for (int i = 0; i < k; ++i) {
+      const int32_t b = nb[i];
+      if (std::abs(height(b, t, n.acted) - here) > 1 || !free_at(b, t + 1)) continue;
+      const int32_t o = t_.occupant(b, t);  // swapping with o?
+      if (o != kNobody && o != req_.robot && t_.occupant(n.cell, t + 1) == o) continue;
+      push(Node{t + 1, b, id, n.acted, Step::Move});
+    }
+  }
+  static bool WorldEntry(int32_t h) { return h <= 1; }
+
+  PlannedTrip build(int32_t id, int64_t expansions) const {
+    PlannedTrip trip;
+    trip.end = nodes_[id].time;
+    trip.expansions = expansions;
+    for (int32_t i = id; nodes_[i].parent >= 0; i = nodes_[i].parent) {
+      const Node& n = nodes_[i];
+      const Node& p = nodes_[n.parent];
+      ScheduleEvent e;
+      e.tick = p.time;
+      e.robot = req_.robot;
+      switch (n.step) {
+        case Step::Wait:
+        case Step::Start: continue;
+        case Step::Enter:
+          e.action = RobotAction::Enter;
+          e.cell = n.cell;
+          e.carry = req_.op == Op::Add && !n.acted;
+          break;
+        case Step::Move:
+          e.action = RobotAction::Move;
+          e.cell = n.cell;
+          break;
+        case Step::Act:
+          e.action = req_.op == Op::Add ? RobotAction::Place : RobotAction::Remove;
+          e.cell = req_.cell;
+          trip.action_tick = p.time;
+          break;
+        case Step::Exit: e.action = RobotAction::Exit; break;
+      }
+      trip.events.push_back(e);
+    }
+    std::reverse(trip.events.begin(), trip.events.end());
+    return trip;
+  }
+
+  const Reservations& t_;
+  const Grid& g_;
+  TripRequest req_;
+  int32_t delta_;
+  bool outside_ok_ = false;
+  int32_t best_nb_ = 0;
+  int64_t min_in_ = 0;
+  int64_t action_from_ = 0;
+  int64_t t0_ = 0;
+  int64_t quiet_ = 0;
+  std::vector<Node> nodes_;
+  struct Best {
+    int64_t time;
+    int32_t on_grid;
+    bool closed;
+  };
+  std::unordered_map<uint64_t, Best> seen_;
+  using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+};
+
+}  // namespace
+
+std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
+                                     int64_t max_expansions) {
+  Search search(table, request);
+  // Leaving earlier than the action's first possible tick minus the
+  // shortest walk in would only mean waiting on the grid.
+  const int64_t start = std::max(request.earliest, search.action_from() - search.min_in());
+  if (auto trip = search.run(start, max_expansions)) return trip;
+  const int64_t quiet = std::max(request.earliest, table.quiet_from());
+  auto trip = search.run(quiet, int64_t{1} << 40);
+  if (trip) {
+    trip->waited_for_quiet = true;
+  }
+  return trip;
+}
+
+void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time) {
+  int32_t cell = kOff;
+  int64_t time = start_time;
+  auto hold_until = [&](int64_t until) {  // the robot stays on `cell` for times [time, until]
+    if (cell != kOff)
+      for (; time <= until; ++time) table.reserve_position(robot, cell, time);
+    time = until + 1;
+  };
+  for (const ScheduleEvent& e : trip.events) {
+    hold_until(e.tick);
+    switch (e.action) {
+      case RobotAction::Enter:
+      case RobotAction::Move: cell = e.cell; break;
+      case RobotAction::Exit: cell = kOff; break;
+      case RobotAction::Place: table.reserve_action(e.cell, e.tick, +1); break;
+      case RobotAction::Remove: table.reserve_action(e.cell, e.tick, -1); break;
+    }
+  }
+  hold_until(trip.end - 1);
+  table.extend_quiet_from(trip.end);
+}
+
+}  // namespace termes::coordinator

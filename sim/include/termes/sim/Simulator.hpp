@@ -1,0 +1,47 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "termes/coordinator/Coordinator.hpp"
+#include "termes/core/Plan.hpp"
+#include "termes/core/Schedule.hpp"
+#include "termes/planner/TaskGraph.hpp"
+
+namespace termes::sim {
+
+/// A change to the team between ticks.
+struct TeamChange {
+  int64_t tick = 0;
+  int32_t robot = -1;  ///< the robot that leaves; -1 = a new robot joins
+};
+
+/// What to simulate.
+struct SimOptions {
+  int32_t robots = 1;
+  planner::TaskGraphOptions tasks;
+  coordinator::CoordinatorOptions coordinator;
+  std::vector<TeamChange> changes;  ///< joins and departures, applied before their tick
+};
+
+/// What a simulation produced and measured.
+struct SimResult {
+  Schedule schedule;
+  int64_t operations = 0;
+  int64_t lower_bound =
+      0;  ///< TaskGraph::makespan_lower_bound for the initial team plus every join
+  int64_t tasks = 0;
+  int64_t edges = 0;
+  int64_t plan_ticks = 0;  ///< one robot walking the plan's own routes, trip after trip
+  int64_t critical_path_ticks = 0;
+  coordinator::CoordinatorStats stats;
+  double median_tick_seconds = 0;  ///< coordinator time per tick while robots were active
+  double max_tick_seconds = 0;
+};
+
+/// Runs a team on a plan in ticks: the coordinator core decides every
+/// robot's action, and the events become a termes-schedule/1 schedule. The
+/// plan must be legal (check it first); the schedule should be judged by
+/// check_schedule, which shares nothing with this code but the world rules.
+SimResult simulate(const Plan& plan, const SimOptions& options);
+
+}  // namespace termes::sim

@@ -1,0 +1,190 @@
+// The coordinator core and the simulator, judged by the independent
+// schedule checker: every schedule legal, every block placed once, no
+// deadlock, and departures that lose nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "support/Matrices.hpp"
+#include "termes/coordinator/Reservations.hpp"
+#include "termes/coordinator/TripPlanner.hpp"
+#include "termes/core/RandomStructure.hpp"
+#include "termes/core/StructureFile.hpp"
+#include "termes/planner/Planner.hpp"
+#include "termes/sim/PlanChecker.hpp"
+#include "termes/sim/ScheduleChecker.hpp"
+#include "termes/sim/Simulator.hpp"
+
+namespace termes {
+namespace {
+
+// Simulates, checks, and returns the result; fails the test on any illegality.
+sim::SimResult run_checked(const Plan& plan, sim::SimOptions opts, const std::string& what) {
+  sim::SimResult r = sim::simulate(plan, opts);
+  const auto check = sim::check_schedule(r.schedule);
+  EXPECT_TRUE(check.ok()) << what << ": " << check.message();
+  EXPECT_EQ(check.makespan, r.schedule.makespan) << what;
+  EXPECT_EQ(check.operations, plan.operations()) << what << ": a block lost or doubled";
+  EXPECT_GE(r.schedule.makespan, r.lower_bound) << what << ": the lower bound is not one";
+  return r;
+}
+
+class RandomTeams : public ::testing::TestWithParam<int32_t> {};
+
+TEST_P(RandomTeams, EveryScheduleIsLegalAndBuildsTheTarget) {
+  const int32_t robots = GetParam();
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    const HeightMap input = random_structure(6, 6, 4, 0.1 * double(seed % 8), seed);
+    const Plan plan = planner::make_plan(input);
+    for (int32_t grain : {1, 4}) {
+      sim::SimOptions opts{.robots = robots};
+      opts.tasks.max_trips_per_task = grain;
+      run_checked(plan, opts, "seed " + std::to_string(seed) + " grain " + std::to_string(grain));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, RandomTeams, ::testing::Values(1, 2, 3, 5, 8));
+
+TEST(Coordinator, OneRobotIsNoSlowerThanThePlansOwnWalks) {
+  for (const char* name : {"eiffel.txt", "taj_mahal.txt", "giza.txt"}) {
+    const HeightMap input =
+        read_structure((std::filesystem::path(TERMES_DATA_DIR) / name).string());
+    const Plan plan = planner::make_plan(input);
+    const auto r = run_checked(plan, {.robots = 1}, name);
+    EXPECT_LE(r.schedule.makespan, r.plan_ticks) << name;
+  }
+}
+
+TEST(Coordinator, MoreRobotsFinishSoonerOnAWideStructure) {
+  const HeightMap input =
+      read_structure((std::filesystem::path(TERMES_DATA_DIR) / "giza.txt").string());
+  const Plan plan = planner::make_plan(input);
+  const auto one = run_checked(plan, {.robots = 1}, "giza K=1");
+  const auto four = run_checked(plan, {.robots = 4}, "giza K=4");
+  EXPECT_LT(four.schedule.makespan * 2, one.schedule.makespan);
+}
+
+TEST(Coordinator, RobotsLeavingMidRunLoseNoBlock) {
+  const Plan plan = planner::make_plan(random_structure(7, 7, 5, 0.3, 42));
+  for (int32_t grain : {1, 6}) {
+    sim::SimOptions opts{.robots = 4};
+    opts.tasks.max_trips_per_task = grain;
+    opts.changes = {{40, 0}, {90, 2}, {150, 1}};
+    const auto r = run_checked(plan, opts, "departures, grain " + std::to_string(grain));
+    // The robots that left did no work after leaving.
+    int64_t last_tick_of_0 = -1;
+    for (const auto& e : r.schedule.events)
+      if (e.robot == 0) last_tick_of_0 = e.tick;
+    EXPECT_GE(r.schedule.makespan, 150);
+    if (grain > 1) {
+      EXPECT_GT(r.stats.reassignments, 0);
+    }
+    // Robot 0 left at tick 40: it finished its trip then, and nothing more.
+    EXPECT_LT(last_tick_of_0, 40 + r.plan_ticks);
+  }
+}
+
+TEST(Coordinator, RobotsJoiningMidRunTakeWork) {
+  const Plan plan = planner::make_plan(random_structure(7, 7, 4, 0.2, 5));
+  sim::SimOptions opts{.robots = 1};
+  opts.changes = {{30, -1}, {60, -1}};
+  const auto r = run_checked(plan, opts, "joins");
+  EXPECT_EQ(r.schedule.robots, 3);
+  bool late_robot_acted = false;
+  for (const auto& e : r.schedule.events)
+    late_robot_acted |= e.robot == 2 && (e.action == RobotAction::Place);
+  EXPECT_TRUE(late_robot_acted);
+}
+
+TEST(Coordinator, EveryDepartureTickOnATinyInstance) {
+  // Exhaustive over when robot 0 of two leaves: progress is always possible.
+  const Plan plan = planner::make_plan(test::matrix({{2, 0}, {1, 2}}));
+  const auto base = sim::simulate(plan, {.robots = 2});
+  for (int64_t t = 0; t <= base.schedule.makespan; ++t) {
+    sim::SimOptions opts{.robots = 2};
+    opts.changes = {{t, 0}};
+    run_checked(plan, opts, "robot 0 leaves at tick " + std::to_string(t));
+  }
+}
+
+// A corridor one cell wide between walls too high to climb: the two ends
+// are the only ways in, so robots working at both ends meet head-on.
+Plan corridor_plan() {
+  Plan p;
+  p.tree = "corridor";
+  p.workspace = Grid{3, 7};
+  HeightMap start = HeightMap::Zero(3, 7);
+  start.row(0).setConstant(3);
+  start.row(2).setConstant(3);
+  p.initial = start;
+  p.input = start;  // the input embedded at offset 0; target built below
+  p.parent.assign(21, kReservoir);
+  auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
+  for (int c = 1; c <= 3; ++c) p.parent[cell(1, c)] = cell(1, c - 1);
+  for (int c = 4; c <= 5; ++c) p.parent[cell(1, c)] = cell(1, c + 1);
+  // Blocks go on (1,2) and (1,4) from the far side of each, so each robot
+  // has to pass the middle; then they come off again from the near side.
+  std::vector<int32_t> from_right{cell(1, 6), cell(1, 5), cell(1, 4), cell(1, 3)};
+  std::vector<int32_t> from_left{cell(1, 0), cell(1, 1), cell(1, 2), cell(1, 3)};
+  for (int i = 0; i < 3; ++i) {
+    p.add_routed(Op::Add, cell(1, 2), from_right);
+    p.add_routed(Op::Add, cell(1, 4), from_left);
+    p.add_routed(Op::Remove, cell(1, 2), std::vector<int32_t>{cell(1, 0), cell(1, 1)});
+    p.add_routed(Op::Remove, cell(1, 4), std::vector<int32_t>{cell(1, 6), cell(1, 5)});
+  }
+  p.add_routed(Op::Add, cell(1, 3), std::vector<int32_t>{cell(1, 0), cell(1, 1), cell(1, 2)});
+  HeightMap target = start;
+  target(1, 3) = 1;
+  p.input = target;
+  return p;
+}
+
+TEST(Coordinator, HeadOnInAOneLaneCorridorNeverDeadlocks) {
+  const Plan plan = corridor_plan();
+  ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
+  for (int32_t robots : {1, 2, 3, 4, 6}) {
+    const auto r = run_checked(plan, {.robots = robots}, "corridor K=" + std::to_string(robots));
+    EXPECT_EQ(r.stats.trips, plan.operations());
+  }
+}
+
+TEST(TripPlanner, ADeadEndLaneIsSharedWithoutMeetingHeadOn) {
+  // Row 1 of a 3 x 7 grid between walls too high to climb, closed at the
+  // right: (1,0) is the only way in or out.
+  HeightMap h = HeightMap::Zero(3, 7);
+  h.row(0).setConstant(3);
+  h.row(2).setConstant(3);
+  h(1, 6) = 3;
+  const Grid g{3, 7};
+  coordinator::Reservations table(g, h);
+  // Robot 0 goes deep, to place on (1,5); robot 1, promised second, places
+  // on (1,2) and must neither block robot 0's way back nor meet it.
+  const auto a = coordinator::plan_trip(table, {0, Op::Add, g.index(1, 5), 0}, 100000);
+  ASSERT_TRUE(a);
+  coordinator::reserve_trip(table, 0, *a, 0);
+  const auto b = coordinator::plan_trip(table, {1, Op::Add, g.index(1, 2), 0}, 100000);
+  ASSERT_TRUE(b);
+  coordinator::reserve_trip(table, 1, *b, 0);
+  EXPECT_EQ(a->end, 11);  // enter, 4 moves, place, 4 moves, exit: ticks 0..10
+  Schedule s;
+  s.workspace = g;
+  s.initial = h;
+  s.target = h;
+  s.target(1, 5) += 1;
+  s.target(1, 2) += 1;
+  s.robots = 2;
+  s.events = a->events;
+  s.events.insert(s.events.end(), b->events.begin(), b->events.end());
+  std::stable_sort(s.events.begin(), s.events.end(), [](const auto& x, const auto& y) {
+    return std::pair(x.tick, x.robot) < std::pair(y.tick, y.robot);
+  });
+  s.makespan = s.events.back().tick + 1;
+  const auto check = sim::check_schedule(s);
+  EXPECT_TRUE(check.ok()) << check.message();
+  // Robot 1 places (1,2) only after robot 0 has come back past it.
+  EXPECT_GT(b->action_tick, a->action_tick);
+}
+
+}  // namespace
+}  // namespace termes
