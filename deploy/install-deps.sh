@@ -8,6 +8,10 @@ PACKAGES=(
   libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   time
+  # The DDS fleet (TERMES_WITH_DDS): Fast DDS 2.9 with its CDR library, the IDL
+  # code generator (run at build time; it pulls in a Java runtime) and the
+  # `fastdds` command line tool (shm clean, discovery server).
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
 )
 
 missing=()

@@ -1,0 +1,85 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+
+#include "termes/core/HeightMap.hpp"
+#include "termes/core/Schedule.hpp"
+
+/// The fleet's messages as plain termes values: what the DDS nodes hand to
+/// and take from the middleware-free coordinator. Cells are linear workspace
+/// indices (Grid), as everywhere in termes; only the wire spells them as
+/// (row, col). Nothing here includes Fast DDS or the generated types.
+namespace termes::dds {
+
+/// A robot's own view of its health.
+enum class RobotHealth : uint8_t { Ok, Degraded, Failed };
+
+/// What a robot reports about itself (topic rt/termes/robot_state).
+struct RobotStatus {
+  int32_t robot = 0;
+  uint64_t sequence = 0;  ///< the last assignment it executed; 0 = none yet
+  int32_t cell = -1;      ///< where it stands; -1 = off-grid, at the reservoir
+  int32_t height = 0;     ///< the height of that cell; 0 off-grid
+  bool carrying = false;
+  RobotHealth health = RobotHealth::Ok;
+  int64_t stamp_ns = 0;  ///< the sender's clock, nanoseconds since the epoch
+
+  bool on_grid() const { return cell >= 0; }
+};
+
+/// One action handed to one robot (topic rt/termes/assignment): a schedule
+/// event with a per-robot sequence number, or a wait.
+struct Assignment {
+  int32_t robot = 0;
+  uint64_t sequence = 1;              ///< strictly increasing per robot, from 1
+  int64_t tick = 0;                   ///< the tick the action is scheduled for
+  std::optional<RobotAction> action;  ///< nullopt: wait where it is until `tick`
+  int32_t cell =
+      -1;  ///< the cell entered, moved to, placed on or removed from; -1 for exit and wait
+  bool carry = false;  ///< an enter brings a block from the reservoir
+
+  /// The coordinator's event `e` as the robot's assignment number `sequence`.
+  static Assignment of(const ScheduleEvent& e, uint64_t sequence) {
+    return {e.robot, sequence, e.tick, e.action, e.cell, e.carry};
+  }
+};
+
+/// How an assignment ended.
+enum class ActionStatus : uint8_t { Done, Failed };
+
+/// What became of one assignment (topic rt/termes/action_result).
+struct ActionResult {
+  int32_t robot = 0;
+  uint64_t sequence = 1;  ///< of the assignment it answers
+  ActionStatus status = ActionStatus::Done;
+  std::optional<RobotAction> action;  ///< as assigned; nullopt = wait
+  int32_t cell = -1;                  ///< as assigned
+};
+
+/// One block placed (+1) or removed (-1) by a robot.
+struct WorldChange {
+  int32_t robot = 0;
+  int32_t cell = 0;
+  int32_t delta = 1;
+};
+
+/// The heights of the whole workspace (topic rt/termes/world_state).
+struct WorldSnapshot {
+  int32_t world = 0;
+  uint64_t version = 0;  ///< one more per change; 0 = the start
+  HeightMap heights;
+  std::optional<WorldChange> last_change;  ///< absent at version 0
+};
+
+/// How far a coordinator has got (topic rt/termes/build_progress).
+struct BuildProgress {
+  int32_t coordinator = 0;
+  int64_t operations_done = 0;
+  int64_t operations_total = 0;
+  int64_t tick = 0;
+  int32_t robots_active = 0;
+  int64_t reassignments = 0;
+  bool finished = false;
+};
+
+}  // namespace termes::dds
