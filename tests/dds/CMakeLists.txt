@@ -1,0 +1,21 @@
+# The DDS transport over a real Fast DDS (issue 5). Every test process uses
+# the loopback-only profile, its own domain id (TERMES_DDS_TEST_DOMAIN_BASE,
+# default 60, plus a fixed offset per test) and a partition named after its
+# pid, so parallel ctest runs, even from two build trees, never cross-talk.
+
+# A robot-state writer in a process of its own, for the test that kills it.
+add_executable(termes_dds_robot robot_process.cpp)
+target_link_libraries(termes_dds_robot PRIVATE termes::dds termes_warnings)
+
+add_executable(termes_dds_tests
+  test_convert.cpp
+  test_topics.cpp
+  test_transport.cpp)
+target_link_libraries(termes_dds_tests PRIVATE termes::dds GTest::gtest GTest::gmock GTest::gtest_main fmt::fmt
+  termes_warnings)
+target_include_directories(termes_dds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(termes_dds_tests PRIVATE
+  TERMES_DDS_ROBOT_PROCESS="$<TARGET_FILE:termes_dds_robot>")
+add_dependencies(termes_dds_tests termes_dds_robot)
+gtest_discover_tests(termes_dds_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120)
