@@ -13,6 +13,7 @@
 
 #include "termes/bench/PaperTables.hpp"
 #include "termes/core/InputError.hpp"
+#include "termes/core/Limits.hpp"
 #include "termes/core/PlanFile.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/ScheduleFile.hpp"
@@ -22,8 +23,10 @@
 #include "termes/planner/LowerBounds.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
+#include "termes/sim/MakespanObjective.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
+#include "termes/sim/Simulator.hpp"
 
 #ifndef TERMES_DATA_DIR
 #define TERMES_DATA_DIR "data"
@@ -189,6 +192,127 @@ int run_check_schedule(const std::string& path) {
   return 0;
 }
 
+struct SimArgs {
+  std::string input;
+  int32_t robots = 1;
+  std::string tree = std::string(planner::tree_name(planner::PlannerOptions{}.tree));
+  std::string objective = "ops";
+  std::string output;
+  bool no_check = false;
+  bool quiet = false;
+  std::vector<std::string> leave;
+  std::vector<int64_t> join;
+  sim::SimOptions options;
+  planner::PlannerOptions planner;
+};
+
+// A structure file or a termes-plan/1 file, told apart by its first byte.
+bool looks_like_json(const std::string& path) {
+  if (path == "-") return false;
+  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && text[first] == '{';
+}
+
+int run_sim(SimArgs args, bool tree_given) {
+  for (const std::string& spec : args.leave) {  // TICK:ROBOT
+    const auto colon = spec.find(':');
+    sim::TeamChange c;
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(spec);
+      c.tick = std::stoll(spec.substr(0, colon));
+      c.robot = std::stoi(spec.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw InputError("--leave", fmt::format("\"{}\" is not TICK:ROBOT", spec));
+    }
+    if (c.tick < 0 || c.robot < 0 || c.robot >= limits::kMaxRobots)
+      throw InputError("--leave", fmt::format("\"{}\": tick or robot out of range", spec));
+    args.options.changes.push_back(c);
+  }
+  for (int64_t t : args.join) args.options.changes.push_back({t, -1});
+  const int32_t team = args.robots + static_cast<int32_t>(args.join.size());
+  for (const auto& c : args.options.changes)
+    if (c.robot >= team)
+      throw InputError("--leave", fmt::format("robot {} never exists (team of {})", c.robot, team));
+  args.options.robots = args.robots;
+
+  Plan plan;
+  std::vector<sim::TreeTrial> trials;
+  if (looks_like_json(args.input)) {
+    if (tree_given || args.objective != "ops")
+      throw InputError("--tree", "a plan file has its tree already; give a structure instead");
+    plan = read_plan(args.input);
+    const auto verdict = sim::check_plan(plan);
+    if (!verdict.ok()) throw InputError(args.input, "the plan is illegal: " + verdict.message());
+  } else {
+    const HeightMap input = read_structure(args.input);
+    if (args.objective == "makespan") {
+      if (tree_given)
+        throw InputError("--tree", "--objective makespan chooses the tree itself; drop --tree");
+      plan = sim::plan_for_makespan(input, args.planner, args.options, &trials);
+    } else {
+      const auto kind = planner::parse_tree_kind(args.tree);
+      if (!kind)
+        throw InputError("--tree", fmt::format("unknown tree \"{}\"; choose one of {}", args.tree,
+                                               tree_names()));
+      planner::PlannerOptions po = args.planner;
+      po.tree = *kind;
+      plan = planner::make_plan(input, po);
+      const auto verdict = sim::check_plan(plan);
+      if (!verdict.ok()) {
+        fmt::print(stderr, "termes: internal error: the {} plan is illegal: {}\n", args.tree,
+                   verdict.message());
+        return 3;
+      }
+    }
+  }
+  if (plan.actions.end() != std::find_if(plan.actions.begin(), plan.actions.end(),
+                                         [](const Action& a) { return a.carry; }))
+    throw InputError(args.input, "plans with carried blocks (--reuse) are single-robot");
+
+  sim::SimResult res;
+  try {
+    res = sim::simulate(plan, args.options);
+  } catch (const std::invalid_argument& e) {  // every robot left with work still to do
+    throw InputError("--leave", e.what());
+  }
+  std::string checked = "no";
+  if (!args.no_check) {
+    const auto verdict = sim::check_schedule(res.schedule);
+    if (!verdict.ok()) {
+      fmt::print(stderr, "termes: internal error: the schedule is illegal: {}\n",
+                 verdict.message());
+      return 3;
+    }
+    checked = "yes";
+  }
+  if (!args.output.empty()) write_schedule(res.schedule, args.output);
+  if (args.quiet) return 0;
+  sim::SimOptions solo = args.options;
+  solo.robots = 1;
+  solo.changes.clear();
+  const int64_t solo_makespan = args.robots == 1 && args.options.changes.empty()
+                                    ? res.schedule.makespan
+                                    : sim::simulate(plan, solo).schedule.makespan;
+  auto& out = args.output == "-" ? std::cerr : std::cout;
+  for (const auto& t : trials)
+    fmt::print(out, "trial: tree={} operations={} makespan={}\n", t.tree, t.operations, t.makespan);
+  const auto ratio = [](int64_t a, int64_t b) {
+    return b ? fmt::format("{:.3f}", static_cast<double>(a) / static_cast<double>(b))
+             : std::string("inf");
+  };
+  fmt::print(out,
+             "robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
+             "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
+             "reassignments={} quiet_waits={} coordinator_ms_per_tick={:.4f} checked={}\n",
+             res.schedule.robots, plan.tree, res.operations, res.schedule.makespan, res.lower_bound,
+             ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
+             ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
+             res.critical_path_ticks, res.stats.reassignments, res.stats.quiet_waits,
+             res.mean_tick_seconds * 1e3, checked);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -249,15 +373,48 @@ int main(int argc, char** argv) {
   check_sched->add_option("schedule", schedule_path, "termes-schedule/1 JSON file ('-' = stdin)")
       ->required();
 
+  SimArgs sim_args;
+  auto* simc = app.add_subcommand(
+      "sim", "Run a team of robots on a structure or plan, in ticks, and print the makespan");
+  simc->add_option("input", sim_args.input, "Structure file, or a termes-plan/1 file")->required();
+  simc->add_option("-k,--robots", sim_args.robots, "Robots at the start")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  auto* sim_tree =
+      simc->add_option("--tree", sim_args.tree, "Tree strategy for a structure: " + tree_names())
+          ->capture_default_str();
+  simc->add_option("--objective", sim_args.objective,
+                   "ops: the --tree plan; makespan: try every tree, keep the fastest team")
+      ->check(CLI::IsMember({"ops", "makespan"}))
+      ->capture_default_str();
+  simc->add_option("--task-size", sim_args.options.tasks.max_trips_per_task,
+                   "Most trips per task (coarser tasks: cheaper allocation, less parallel work)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  simc->add_option("-o,--output", sim_args.output,
+                   "Write the termes-schedule/1 JSON here ('-' = stdout)");
+  simc->add_option("--leave", sim_args.leave,
+                   "TICK:ROBOT - the robot leaves when next back in the reservoir after TICK");
+  simc->add_option("--join", sim_args.join, "TICK - a new robot joins at TICK")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  simc->add_flag("--no-check", sim_args.no_check, "Skip the independent schedule checker");
+  simc->add_flag("-q,--quiet", sim_args.quiet, "Do not print the summary line");
+  simc->add_option("--time-limit", sim_args.planner.search.time_limit_seconds,
+                   "search tree: wall-clock budget in seconds")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+
   bench::BenchOptions bench_options{TERMES_DATA_DIR, true};
   std::string table;
   auto* benchc = app.add_subcommand("bench", "Reproduce the paper's tables and the speed targets");
-  benchc->add_option("table", table, "table1, table2, scale or quality")
+  benchc->add_option("table", table, "table1, table2, scale, quality or robots")
       ->required()
-      ->check(CLI::IsMember({"table1", "table2", "scale", "quality"}));
+      ->check(CLI::IsMember({"table1", "table2", "scale", "quality", "robots"}));
   benchc->add_option("--data", bench_options.data_dir, "Folder of bundled structures")
       ->capture_default_str();
-  benchc->add_option("--time-limit", bench_options.search_seconds, "quality: seconds per search")
+  benchc
+      ->add_option("--time-limit", bench_options.search_seconds,
+                   "quality, robots: seconds per tree search")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   benchc->add_option("--instances", bench_options.instances, "quality: instances per 15x15 row")
@@ -318,11 +475,13 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(plan_args);
     if (*check) return run_check(check_path, reachability);
     if (*check_sched) return run_check_schedule(schedule_path);
+    if (*simc) return run_sim(sim_args, sim_tree->count() > 0);
     if (*benchc) {
       bench_options.check = !bench_no_check;
       if (table == "table1") return bench::run_table1(std::cout, bench_options);
       if (table == "table2") return bench::run_table2(std::cout, bench_options);
       if (table == "quality") return bench::run_quality(std::cout, bench_options);
+      if (table == "robots") return bench::run_robots(std::cout, bench_options);
       return bench::run_scale(std::cout, bench_options, self_path(argv[0]));
     }
     if (*optimal) return run_optimal(optimal_input, optimal_out, exact_options);

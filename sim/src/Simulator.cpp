@@ -2,9 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <stdexcept>
 
 namespace termes::sim {
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+}  // namespace
 
 SimResult simulate(const Plan& plan, const SimOptions& options) {
   const planner::TaskGraph graph = planner::build_task_graph(plan, options.tasks);
@@ -31,7 +41,7 @@ SimResult simulate(const Plan& plan, const SimOptions& options) {
   size_t next_change = 0;
   // A correct coordinator finishes long before this; past it, something loops.
   const int64_t give_up = 4 * graph.total_plan_ticks + 1000;
-  std::vector<double> tick_seconds;
+  std::vector<double> tick_seconds, planning_seconds;
   while (!coord.finished()) {
     for (; next_change < changes.size() && changes[next_change].tick <= coord.now();
          ++next_change) {
@@ -43,10 +53,12 @@ SimResult simulate(const Plan& plan, const SimOptions& options) {
     if (coord.robots_active() == 0 && coord.trips_left() > 0)
       throw std::invalid_argument("every robot left before the build was done");
     if (coord.now() > give_up) throw std::logic_error("simulation did not finish");
+    const int64_t trips_before = coord.stats().trips;
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<ScheduleEvent> events = coord.step();
-    tick_seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    tick_seconds.push_back(dt);
+    if (coord.stats().trips > trips_before) planning_seconds.push_back(dt);
     s.events.insert(s.events.end(), events.begin(), events.end());
   }
   s.robots = coord.robots_ever();
@@ -57,9 +69,10 @@ SimResult simulate(const Plan& plan, const SimOptions& options) {
   res.stats = coord.stats();
   if (!tick_seconds.empty()) {
     res.max_tick_seconds = *std::max_element(tick_seconds.begin(), tick_seconds.end());
-    auto mid = tick_seconds.begin() + static_cast<std::ptrdiff_t>(tick_seconds.size() / 2);
-    std::nth_element(tick_seconds.begin(), mid, tick_seconds.end());
-    res.median_tick_seconds = *mid;
+    res.mean_tick_seconds = std::accumulate(tick_seconds.begin(), tick_seconds.end(), 0.0) /
+                            static_cast<double>(tick_seconds.size());
+    res.median_tick_seconds = median(tick_seconds);
+    res.median_planning_tick_seconds = median(planning_seconds);
   }
   return res;
 }

@@ -30,4 +30,10 @@ int run_scale(std::ostream& out, const BenchOptions& options, const std::string&
 /// 2x2 instance with heights up to 3, and on a 100x100 instance.
 int run_quality(std::ostream& out, const BenchOptions& options);
 
+/// The multi-robot targets: makespan, speed-up and the lower bound for teams
+/// of 1 to 32 robots on the Table 2 models and Table 1 random instances,
+/// the tree chosen for makespan, and the task-size trade-off. Returns 0, or
+/// 1 if a schedule or plan was illegal.
+int run_robots(std::ostream& out, const BenchOptions& options);
+
 }  // namespace termes::bench

@@ -34,7 +34,11 @@ struct SimResult {
   int64_t plan_ticks = 0;  ///< one robot walking the plan's own routes, trip after trip
   int64_t critical_path_ticks = 0;
   coordinator::CoordinatorStats stats;
-  double median_tick_seconds = 0;  ///< coordinator time per tick while robots were active
+  /// Coordinator time per tick: over every tick, and over the ticks in
+  /// which it planned at least one trip (the others cost next to nothing).
+  double median_tick_seconds = 0;
+  double mean_tick_seconds = 0;
+  double median_planning_tick_seconds = 0;
   double max_tick_seconds = 0;
 };
 

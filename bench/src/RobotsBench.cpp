@@ -1,0 +1,166 @@
+// `termes bench robots`: the multi-robot targets. Teams of 1 to 32 robots
+// on the Table 2 models and Table 1 random instances; every schedule is
+// judged by the independent schedule checker.
+#include <array>
+#include <filesystem>
+#include <ostream>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "termes/bench/PaperTables.hpp"
+#include "termes/core/RandomStructure.hpp"
+#include "termes/core/StructureFile.hpp"
+#include "termes/planner/Planner.hpp"
+#include "termes/sim/MakespanObjective.hpp"
+#include "termes/sim/PlanChecker.hpp"
+#include "termes/sim/ScheduleChecker.hpp"
+#include "termes/sim/Simulator.hpp"
+
+namespace termes::bench {
+
+namespace {
+
+constexpr std::array<int32_t, 7> kTeams = {1, 2, 3, 4, 8, 16, 32};
+
+struct Instance {
+  std::string name;
+  HeightMap input;
+  bool table2;
+};
+
+std::vector<Instance> instances(const BenchOptions& options) {
+  std::vector<Instance> v;
+  for (const char* f :
+       {"eiffel.txt", "empire_state.txt", "taj_mahal.txt", "giza.txt", "disney_hall.txt"}) {
+    v.push_back({std::filesystem::path(f).stem().string(),
+                 read_structure((std::filesystem::path(options.data_dir) / f).string()), true});
+  }
+  // Table 1's recipe and seeds (10x10, heights 1..15, p% empty, seed p*1000).
+  for (int p : {30, 60, 90})
+    v.push_back({fmt::format("random10x10-{}%", p),
+                 random_structure(10, 10, 15, p / 100.0, static_cast<uint64_t>(p) * 1000), false});
+  return v;
+}
+
+struct Run {
+  sim::SimResult result;
+  bool legal = true;
+};
+
+Run run(const Plan& plan, sim::SimOptions opts, const BenchOptions& options) {
+  Run r{sim::simulate(plan, opts)};
+  if (options.check) r.legal = sim::check_schedule(r.result.schedule).ok();
+  return r;
+}
+
+}  // namespace
+
+int run_robots(std::ostream& out, const BenchOptions& options) {
+  int illegal = 0;
+  int speedup3_ok = 0, speedup8_ok = 0, ratio_ok = 0, ratio_cells = 0, table2_models = 0;
+  bool honest = true;
+  double disney_median_ms = -1, disney_mean_ms = -1;
+
+  fmt::print(out,
+             "Robots: the rmst plan (phase offsets) executed by K robots. speed-up = "
+             "makespan(1)/makespan(K); LB = max(longest chain of actions on one cell, "
+             "ceil(sum of shortest conceivable trips / K)); ms/tick = coordinator time per "
+             "tick, mean over all ticks, and median over ticks that planned a trip.\n\n");
+  fmt::print(out,
+             "| Instance | ops | plan ticks | K | makespan | LB | makespan/LB | speed-up | "
+             "efficiency | ms/tick mean | ms/planning tick median | legal |\n");
+  fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  for (const Instance& inst : instances(options)) {
+    const Plan plan = planner::make_plan(inst.input);
+    if (options.check && !sim::check_plan(plan).ok()) ++illegal;
+    int64_t solo = 0;
+    if (inst.table2) ++table2_models;
+    for (int32_t k : kTeams) {
+      const Run r = run(plan, {.robots = k}, options);
+      const auto& res = r.result;
+      illegal += r.legal ? 0 : 1;
+      const int64_t m = res.schedule.makespan;
+      if (k == 1) {
+        solo = m;
+        honest &= m <= res.plan_ticks * 105 / 100;
+      }
+      const double speedup = static_cast<double>(solo) / static_cast<double>(m);
+      const double ratio = static_cast<double>(m) / static_cast<double>(res.lower_bound);
+      if (inst.table2) {
+        if (k == 3 && speedup >= 2.5) ++speedup3_ok;
+        if (k == 8 && speedup >= 5.0) ++speedup8_ok;
+        if (k <= 8) {
+          ++ratio_cells;
+          ratio_ok += ratio <= 1.3 ? 1 : 0;
+        }
+      }
+      if (inst.name == "disney_hall" && k == 32) {
+        disney_median_ms = res.median_planning_tick_seconds * 1e3;
+        disney_mean_ms = res.mean_tick_seconds * 1e3;
+      }
+      fmt::print(
+          out,
+          "| {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {} |\n",
+          inst.name, plan.operations(), res.plan_ticks, k, m, res.lower_bound, ratio, speedup,
+          speedup / k, res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
+          options.check ? (r.legal ? "yes" : "NO") : "unchecked");
+    }
+  }
+
+  fmt::print(out,
+             "\nTree choice for the team (--objective makespan) at K = 8: every strategy but "
+             "tbt, simulated; rmst's single trunk against the fastest tree.\n\n");
+  fmt::print(
+      out, "| Instance | rmst ops | rmst makespan | best tree | its ops | its makespan | gain |\n");
+  fmt::print(out, "|---|---:|---:|---|---:|---:|---:|\n");
+  for (const Instance& inst : instances(options)) {
+    if (!inst.table2) continue;
+    std::vector<sim::TreeTrial> trials;
+    planner::PlannerOptions base;
+    base.search.time_limit_seconds = options.search_seconds;
+    const Plan best = sim::plan_for_makespan(inst.input, base, {.robots = 8}, &trials);
+    const auto rmst = std::find_if(trials.begin(), trials.end(),
+                                   [](const sim::TreeTrial& t) { return t.tree == "rmst"; });
+    const auto chosen = std::find_if(trials.begin(), trials.end(),
+                                     [&](const sim::TreeTrial& t) { return t.tree == best.tree; });
+    if (options.check && !sim::check_plan(best).ok()) ++illegal;
+    fmt::print(out, "| {} | {} | {} | {} | {} | {} | {:.2f} |\n", inst.name, rmst->operations,
+               rmst->makespan, chosen->tree, chosen->operations, chosen->makespan,
+               static_cast<double>(rmst->makespan) / static_cast<double>(chosen->makespan));
+  }
+
+  fmt::print(out,
+             "\nTask size on disney_hall, K = 8: coarser tasks mean fewer allocation "
+             "decisions and less parallel work.\n\n");
+  fmt::print(out, "| trips per task | tasks | edges | makespan | coordinator s total |\n");
+  fmt::print(out, "|---:|---:|---:|---:|---:|\n");
+  {
+    const HeightMap disney =
+        read_structure((std::filesystem::path(options.data_dir) / "disney_hall.txt").string());
+    const Plan plan = planner::make_plan(disney);
+    for (int32_t size : {1, 2, 4, 8, 16}) {
+      sim::SimOptions opts{.robots = 8};
+      opts.tasks.max_trips_per_task = size;
+      const Run r = run(plan, opts, options);
+      illegal += r.legal ? 0 : 1;
+      const auto& res = r.result;
+      fmt::print(out, "| {} | {} | {} | {} | {:.2f} |\n", size, res.tasks, res.edges,
+                 res.schedule.makespan,
+                 res.mean_tick_seconds * static_cast<double>(res.schedule.makespan));
+    }
+  }
+
+  fmt::print(out,
+             "\ntargets: speed-up >= 2.5 at K=3 on {}/{} Table 2 models; >= 5 at K=8 on {}/{}; "
+             "makespan <= 1.3 LB for K <= 8 in {}/{} cells; 1-robot makespan within 5% of the "
+             "plan's trip ticks: {}; disney_hall K=32 coordinator median {:.3f} ms per planning "
+             "tick (mean {:.3f} ms per tick, target median < 1 ms)\n",
+             speedup3_ok, table2_models, speedup8_ok, table2_models, ratio_ok, ratio_cells,
+             honest ? "yes" : "NO", disney_median_ms, disney_mean_ms);
+  fmt::print(out, "illegal schedules or plans: {}\n", illegal);
+  return illegal ? 1 : 0;
+}
+
+}  // namespace termes::bench

@@ -1,0 +1,34 @@
+#include "termes/sim/MakespanObjective.hpp"
+
+#include <limits>
+
+#include "termes/planner/TreeKind.hpp"
+
+namespace termes::sim {
+
+Plan plan_for_makespan(const HeightMap& input, const planner::PlannerOptions& base,
+                       const SimOptions& sim, std::vector<TreeTrial>* trials) {
+  // Not tbt: it rebuilds a ramp per tower, and measured on every Table 2
+  // model it is the slowest team as well as the most blocks.
+  std::vector<planner::TreeKind> kinds;
+  for (planner::TreeKind k : planner::all_tree_kinds())
+    if (k != planner::TreeKind::Tbt) kinds.push_back(k);
+  kinds.push_back(planner::TreeKind::Search);
+  Plan best;
+  int64_t best_makespan = std::numeric_limits<int64_t>::max();
+  for (planner::TreeKind kind : kinds) {
+    planner::PlannerOptions options = base;
+    options.tree = kind;
+    Plan plan = planner::make_plan(input, options);
+    const int64_t makespan = simulate(plan, sim).schedule.makespan;
+    if (trials) trials->push_back({plan.tree, plan.operations(), makespan});
+    if (makespan < best_makespan ||
+        (makespan == best_makespan && plan.operations() < best.operations())) {
+      best_makespan = makespan;
+      best = std::move(plan);
+    }
+  }
+  return best;
+}
+
+}  // namespace termes::sim
