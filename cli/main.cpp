@@ -202,6 +202,7 @@ struct SimArgs {
   bool quiet = false;
   std::vector<std::string> leave;
   std::vector<int64_t> join;
+  std::vector<int64_t> restart;
   sim::SimOptions options;
   planner::PlannerOptions planner;
 };
@@ -217,7 +218,7 @@ bool looks_like_json(const std::string& path) {
 int run_sim(SimArgs args, bool tree_given) {
   for (const std::string& spec : args.leave) {  // TICK:ROBOT
     const auto colon = spec.find(':');
-    sim::TeamChange c;
+    sim::TeamChange c{.kind = sim::TeamChange::Kind::Leave};
     try {
       if (colon == std::string::npos) throw std::invalid_argument(spec);
       c.tick = std::stoll(spec.substr(0, colon));
@@ -229,7 +230,9 @@ int run_sim(SimArgs args, bool tree_given) {
       throw InputError("--leave", fmt::format("\"{}\": tick or robot out of range", spec));
     args.options.changes.push_back(c);
   }
-  for (int64_t t : args.join) args.options.changes.push_back({t, -1});
+  for (int64_t t : args.join) args.options.changes.push_back({t, sim::TeamChange::Kind::Join});
+  for (int64_t t : args.restart)
+    args.options.changes.push_back({t, sim::TeamChange::Kind::Restart});
   const int32_t team = args.robots + static_cast<int32_t>(args.join.size());
   for (const auto& c : args.options.changes)
     if (c.robot >= team)
@@ -304,12 +307,13 @@ int run_sim(SimArgs args, bool tree_given) {
   fmt::print(out,
              "robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
              "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
-             "reassignments={} quiet_waits={} coordinator_ms_per_tick={:.4f} checked={}\n",
+             "reassignments={} resumptions={} quiet_waits={} coordinator_ms_per_tick={:.4f} "
+             "checked={}\n",
              res.schedule.robots, plan.tree, res.operations, res.schedule.makespan, res.lower_bound,
              ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
              ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
-             res.critical_path_ticks, res.stats.reassignments, res.stats.quiet_waits,
-             res.mean_tick_seconds * 1e3, checked);
+             res.critical_path_ticks, res.stats.reassignments, res.resumptions,
+             res.stats.quiet_waits, res.mean_tick_seconds * 1e3, checked);
   return 0;
 }
 
@@ -396,6 +400,9 @@ int main(int argc, char** argv) {
   simc->add_option("--leave", sim_args.leave,
                    "TICK:ROBOT - the robot leaves when next back in the reservoir after TICK");
   simc->add_option("--join", sim_args.join, "TICK - a new robot joins at TICK")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  simc->add_option("--restart", sim_args.restart,
+                   "TICK - the coordinator restarts at TICK and resumes from the world as it is")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
   simc->add_flag("--no-check", sim_args.no_check, "Skip the independent schedule checker");
   simc->add_flag("-q,--quiet", sim_args.quiet, "Do not print the summary line");

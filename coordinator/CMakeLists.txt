@@ -2,9 +2,10 @@
 # planning, reservations). Plain C++: the simulator and the DDS node drive
 # the same code.
 add_library(termes_coordinator
+  src/Build.cpp
   src/Coordinator.cpp
   src/Reservations.cpp
   src/TripPlanner.cpp)
 add_library(termes::coordinator ALIAS termes_coordinator)
 target_include_directories(termes_coordinator PUBLIC include)
-target_link_libraries(termes_coordinator PUBLIC termes::core termes::planner PRIVATE termes_warnings)
+target_link_libraries(termes_coordinator PUBLIC termes::core termes::planner PRIVATE termes::sim termes_warnings)

@@ -11,12 +11,15 @@
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/planner/Reconfiguration.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
 
 namespace termes {
 namespace {
+
+using Kind = sim::TeamChange::Kind;
 
 // Simulates, checks, and returns the result; fails the test on any illegality.
 sim::SimResult run_checked(const Plan& plan, sim::SimOptions opts, const std::string& what) {
@@ -70,7 +73,7 @@ TEST(Coordinator, RobotsLeavingMidRunLoseNoBlock) {
   for (int32_t grain : {1, 6}) {
     sim::SimOptions opts{.robots = 4};
     opts.tasks.max_trips_per_task = grain;
-    opts.changes = {{40, 0}, {90, 2}, {150, 1}};
+    opts.changes = {{40, Kind::Leave, 0}, {90, Kind::Leave, 2}, {150, Kind::Leave, 1}};
     const auto r = run_checked(plan, opts, "departures, grain " + std::to_string(grain));
     // The robots that left did no work after leaving.
     int64_t last_tick_of_0 = -1;
@@ -88,7 +91,7 @@ TEST(Coordinator, RobotsLeavingMidRunLoseNoBlock) {
 TEST(Coordinator, RobotsJoiningMidRunTakeWork) {
   const Plan plan = planner::make_plan(random_structure(7, 7, 4, 0.2, 5));
   sim::SimOptions opts{.robots = 1};
-  opts.changes = {{30, -1}, {60, -1}};
+  opts.changes = {{30, Kind::Join}, {60, Kind::Join}};
   const auto r = run_checked(plan, opts, "joins");
   EXPECT_EQ(r.schedule.robots, 3);
   bool late_robot_acted = false;
@@ -103,7 +106,7 @@ TEST(Coordinator, EveryDepartureTickOnATinyInstance) {
   const auto base = sim::simulate(plan, {.robots = 2});
   for (int64_t t = 0; t <= base.schedule.makespan; ++t) {
     sim::SimOptions opts{.robots = 2};
-    opts.changes = {{t, 0}};
+    opts.changes = {{t, Kind::Leave, 0}};
     run_checked(plan, opts, "robot 0 leaves at tick " + std::to_string(t));
   }
 }
@@ -184,6 +187,45 @@ TEST(TripPlanner, ADeadEndLaneIsSharedWithoutMeetingHeadOn) {
   EXPECT_TRUE(check.ok()) << check.message();
   // Robot 1 places (1,2) only after robot 0 has come back past it.
   EXPECT_GT(b->action_tick, a->action_tick);
+}
+
+}  // namespace
+}  // namespace termes
+
+namespace termes {
+namespace {
+
+TEST(Coordinator, ARestartedCoordinatorResumesWithoutRedoingAnything) {
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    const Plan plan = planner::make_plan(random_structure(6, 6, 4, 0.3, seed));
+    for (int32_t robots : {1, 3, 5}) {
+      const auto base = sim::simulate(plan, {.robots = robots});
+      sim::SimOptions opts{.robots = robots};
+      for (int64_t t = base.schedule.makespan / 5; t < base.schedule.makespan;
+           t += base.schedule.makespan / 4 + 1)
+        opts.changes.push_back({t, Kind::Restart});
+      const auto r = run_checked(plan, opts, "restarts, seed " + std::to_string(seed));
+      EXPECT_EQ(r.resumptions, static_cast<int64_t>(opts.changes.size()));
+    }
+  }
+}
+
+TEST(Resumption, PlansTheRestFromAnyIntermediateState) {
+  const Plan plan = planner::make_plan(random_structure(6, 6, 5, 0.2, 3));
+  for (size_t done : {size_t{0}, plan.actions.size() / 3, plan.actions.size() / 2,
+                      plan.actions.size() - 1, plan.actions.size()}) {
+    HeightMap h = plan.start();
+    for (size_t i = 0; i < done; ++i)
+      h.data()[plan.actions[i].cell] += plan.actions[i].op == Op::Add ? 1 : -1;
+    const Plan rest = planner::plan_resumption(plan, h);
+    const auto check = sim::check_plan(rest);
+    EXPECT_TRUE(check.ok()) << "after " << done << " actions: " << check.message();
+    EXPECT_EQ(rest.workspace.rows, plan.workspace.rows);
+    EXPECT_EQ(rest.target(), plan.target());
+    if (done == plan.actions.size()) {
+      EXPECT_EQ(rest.operations(), 0);
+    }
+  }
 }
 
 }  // namespace

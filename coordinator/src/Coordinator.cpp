@@ -16,18 +16,64 @@ Coordinator::Coordinator(const Plan& plan, const planner::TaskGraph& graph,
       options_(options),
       table_(plan.workspace, plan.start()),
       heights_(plan.start()),
-      tasks_(graph.tasks.size()) {
+      tasks_(graph.tasks.size()),
+      action_tick_(graph.trips.size(), -1) {
   for (size_t t = 0; t < graph.tasks.size(); ++t) {
     tasks_[t].waiting_for = graph.predecessor_count[t];
     if (tasks_[t].waiting_for == 0) push_ready(static_cast<int32_t>(t));
   }
 }
 
-int32_t Coordinator::add_robot() {
+int32_t Coordinator::add_robot(int32_t cell) {
+  const auto id = static_cast<int32_t>(robots_.size());
   Robot r;
   r.free_from = now_;
+  if (cell != kNobody) {
+    if (cell < 0 || cell >= table_.grid().cells())
+      throw std::invalid_argument("add_robot: cell outside the workspace");
+    if (std::any_of(robots_.begin(), robots_.end(),
+                    [&](const Robot& o) { return o.parked_on == cell; }))
+      throw std::invalid_argument("add_robot: two robots on one cell");
+    r.parked_on = cell;
+    table_.park(id, cell);
+  }
   robots_.push_back(std::move(r));
-  return static_cast<int32_t>(robots_.size() - 1);
+  return id;
+}
+
+void Coordinator::evacuate_parked() {
+  std::vector<int32_t> order;
+  for (int32_t k = 0; k < robots_ever(); ++k)
+    if (robots_[k].active && robots_[k].parked_on != kNobody) order.push_back(k);
+  const Grid& g = table_.grid();
+  auto depth = [&](int32_t k) {
+    const int32_t c = robots_[k].parked_on;
+    return std::min({g.row(c), g.col(c), g.rows - 1 - g.row(c), g.cols - 1 - g.col(c)});
+  };
+  // Closest to the boundary first: in a lane, the robot in front goes first.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int32_t a, int32_t b) { return depth(a) < depth(b); });
+  for (int32_t k : order) {
+    Robot& r = robots_[k];
+    const int32_t cell = r.parked_on;
+    table_.unpark(cell);
+    TripRequest req{k, Op::Add, cell, now_, cell};
+    auto planned = plan_trip(table_, req, options_.max_expansions);
+    if (!planned || planned->waited_for_quiet) {
+      // Try again next tick, when the others have moved; with nobody else
+      // moving and no way out, it is stuck for good.
+      table_.park(k, cell);
+      if (!planned && table_.quiet_from() <= now_)
+        throw std::runtime_error("coordinator: a robot is stranded on the grid with no way out");
+      continue;
+    }
+    reserve_trip(table_, k, *planned, now_, cell);
+    stats_.expansions += planned->expansions;
+    stats_.evacuations++;
+    r.parked_on = kNobody;
+    r.events.assign(planned->events.begin(), planned->events.end());
+    r.free_from = planned->end;
+  }
 }
 
 void Coordinator::remove_robot(int32_t robot) {
@@ -44,7 +90,7 @@ int32_t Coordinator::robots_active() const {
 bool Coordinator::finished() const {
   if (trips_planned_ < static_cast<int64_t>(graph_.trips.size())) return false;
   return std::all_of(robots_.begin(), robots_.end(),
-                     [&](const Robot& r) { return r.free_from <= now_; });
+                     [&](const Robot& r) { return r.free_from <= now_ && r.parked_on == kNobody; });
 }
 
 void Coordinator::push_ready(int32_t task) { ready_.emplace(graph_.tasks[task].priority, -task); }
@@ -69,6 +115,7 @@ void Coordinator::commit(int32_t robot, int32_t task, const PlannedTrip& planned
   r.free_from = planned.end;
   ++trips_planned_;
   TaskState& ts = tasks_[task];
+  action_tick_[graph_.tasks[task].first_trip + ts.next_trip] = planned.action_tick;
   if (++ts.next_trip == graph_.tasks[task].trip_count) {
     // The whole task is promised: its successors may now be planned against it.
     for (int32_t s : graph_.successors_of(task))
@@ -113,7 +160,12 @@ void Coordinator::assign(int32_t robot) {
 }
 
 std::vector<ScheduleEvent> Coordinator::step() {
-  for (int32_t k = 0; k < robots_ever(); ++k) {
+  evacuate_parked();
+  // No new work while someone is still stuck on the grid: the fallback of
+  // every trip, the quiet grid, needs everyone else off it.
+  const bool all_out = std::none_of(robots_.begin(), robots_.end(),
+                                    [](const Robot& r) { return r.parked_on != kNobody; });
+  for (int32_t k = 0; k < robots_ever() && all_out; ++k) {
     Robot& r = robots_[k];
     if (!r.active || r.free_from > now_) continue;
     if (r.leaving) {

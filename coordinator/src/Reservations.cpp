@@ -10,7 +10,8 @@ Reservations::Reservations(Grid grid, const HeightMap& start)
       base_(start.data(), start.data() + start.size()),
       stays_(grid.cells()),
       changes_(grid.cells()),
-      last_use_(grid.cells(), -1) {}
+      last_use_(grid.cells(), -1),
+      parked_(grid.cells(), kNobody) {}
 
 int32_t Reservations::height(int32_t cell, int64_t time) const {
   const auto& ch = changes_[cell];
@@ -22,6 +23,7 @@ int32_t Reservations::height(int32_t cell, int64_t time) const {
 }
 
 int32_t Reservations::occupant(int32_t cell, int64_t time) const {
+  if (parked_[cell] != kNobody) return parked_[cell];
   const auto& s = stays_[cell];
   auto it = std::lower_bound(s.begin(), s.end(), time,
                              [](const Stay& a, int64_t t) { return a.time < t; });

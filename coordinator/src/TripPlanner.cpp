@@ -29,7 +29,12 @@ struct Node {
 class Search {
  public:
   Search(const Reservations& table, const TripRequest& req)
-      : t_(table), g_(table.grid()), req_(req), delta_(req.op == Op::Add ? 1 : -1) {
+      : t_(table),
+        g_(table.grid()),
+        req_(req),
+        delta_(req.evacuate()      ? 0
+               : req.op == Op::Add ? 1
+                                   : -1) {
     outside_ok_ = g_.is_boundary(req.cell);
     int32_t nb[4];
     const int k = g_.neighbours(req.cell, nb);
@@ -48,7 +53,8 @@ class Search {
     open_ = {};
     t0_ = start;
     quiet_ = std::max({t_.quiet_from(), action_from_, start});
-    push(Node{start, kOff, -1, 0, Step::Start});
+    push(Node{start, req_.evacuate() ? req_.start_cell : kOff, -1,
+              static_cast<int8_t>(req_.evacuate() ? 1 : 0), Step::Start});
     int64_t expansions = 0;
     while (!open_.empty()) {
       const auto [f, on_grid, neg_time, id] = open_.top();
@@ -220,7 +226,9 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
   Search search(table, request);
   // Leaving earlier than the action's first possible tick minus the
   // shortest walk in would only mean waiting on the grid.
-  const int64_t start = std::max(request.earliest, search.action_from() - search.min_in());
+  const int64_t start = request.evacuate()
+                            ? request.earliest
+                            : std::max(request.earliest, search.action_from() - search.min_in());
   if (auto trip = search.run(start, max_expansions)) return trip;
   const int64_t quiet = std::max(request.earliest, table.quiet_from());
   auto trip = search.run(quiet, int64_t{1} << 40);
@@ -230,8 +238,9 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
   return trip;
 }
 
-void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time) {
-  int32_t cell = kOff;
+void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time,
+                  int32_t start_cell) {
+  int32_t cell = start_cell;
   int64_t time = start_time;
   auto hold_until = [&](int64_t until) {  // the robot stays on `cell` for times [time, until]
     if (cell != kOff)

@@ -1,5 +1,7 @@
 #include "termes/planner/Reconfiguration.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "termes/core/InputError.hpp"
@@ -31,14 +33,12 @@ Plan plan_in_frame(const Workspace& frame, const HeightMap& target, const Planne
 
 }  // namespace
 
-Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
-                          const PlannerOptions& options) {
-  if (initial.rows() != goal.rows() || initial.cols() != goal.cols())
-    throw InputError(
-        "--from",
-        fmt::format("the initial structure is {}x{} but the goal is {}x{}; they must match",
-                    initial.rows(), initial.cols(), goal.rows(), goal.cols()));
-  const Workspace frame = compute_workspace(initial.cwiseMax(goal));
+namespace {
+
+// Takes `initial` down with the reversed plan of it, then builds `goal`, both
+// workspace-sized maps on the grid of `frame` (offsets 0).
+Plan reconfigure_in(const Workspace& frame, const HeightMap& initial, const HeightMap& goal,
+                    const PlannerOptions& options) {
   const Plan down = plan_in_frame(frame, initial, options);
   Plan plan = plan_in_frame(frame, goal, options);
   std::vector<Action> up = std::move(plan.actions);
@@ -54,13 +54,58 @@ Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
   }
   plan.route_cells.insert(plan.route_cells.end(), up_routes.begin(), up_routes.end());
   plan.tree += "-reconfig";
-  plan.input = goal;
-  plan.row_offset = frame.row_offset;
-  plan.col_offset = frame.col_offset;
-  plan.initial =
-      embed(initial, frame.grid.rows, frame.grid.cols, frame.row_offset, frame.col_offset);
+  plan.initial = initial;
   plan.lower_bound = (goal - initial).cwiseAbs().cast<int64_t>().sum();
+  return plan;
+}
+
+}  // namespace
+
+Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
+                          const PlannerOptions& options) {
+  if (initial.rows() != goal.rows() || initial.cols() != goal.cols())
+    throw InputError(
+        "--from",
+        fmt::format("the initial structure is {}x{} but the goal is {}x{}; they must match",
+                    initial.rows(), initial.cols(), goal.rows(), goal.cols()));
+  const Workspace padded = compute_workspace(initial.cwiseMax(goal));
+  Workspace frame = padded;
+  frame.row_offset = frame.col_offset = 0;
+  auto in_frame = [&](const HeightMap& m) {
+    return embed(m, padded.grid.rows, padded.grid.cols, padded.row_offset, padded.col_offset);
+  };
+  Plan plan = reconfigure_in(frame, in_frame(initial), in_frame(goal), options);
+  plan.input = goal;
+  plan.row_offset = padded.row_offset;
+  plan.col_offset = padded.col_offset;
   cancel_inverse_pairs(plan);  // where the two structures agree, the junction cancels out
+  return plan;
+}
+
+Plan plan_resumption(const Plan& original, const HeightMap& current,
+                     const PlannerOptions& options) {
+  const Grid& g = original.workspace;
+  if (current.rows() != g.rows || current.cols() != g.cols)
+    throw InputError("world state", fmt::format("the heights are {}x{} but the workspace is {}x{}",
+                                                current.rows(), current.cols(), g.rows, g.cols));
+  // A tower needs room for its ramp inside the workspace (Algorithm 1's
+  // padding): height at most one more than its distance to the boundary.
+  // Every state a tree plan passes through has that, since markers decay by
+  // one per step towards S (Lemma 1).
+  for (int32_t c = 0; c < g.cells(); ++c) {
+    const int32_t bd = std::min({g.row(c), g.col(c), g.rows - 1 - g.row(c), g.cols - 1 - g.col(c)});
+    if (current.data()[c] > bd + 1)
+      throw InputError("world state",
+                       fmt::format("cell ({}, {}) is {} high, too close to the edge for a ramp",
+                                   g.row(c), g.col(c), current.data()[c]));
+  }
+  Workspace frame;
+  frame.grid = g;
+  Plan plan = reconfigure_in(frame, current, original.target(), options);
+  plan.input = original.input;
+  plan.row_offset = original.row_offset;
+  plan.col_offset = original.col_offset;
+  cancel_inverse_pairs(plan);
   return plan;
 }
 

@@ -27,6 +27,7 @@ struct CoordinatorStats {
   int64_t quiet_waits = 0;  ///< trips whose search ran out and waited for an empty grid
   int64_t expansions = 0;
   int64_t reassignments = 0;  ///< unfinished tasks returned to the ready set by a departure
+  int64_t evacuations = 0;    ///< robots found on the grid and taken off it
   int64_t idle_ticks = 0;     ///< robot-ticks in the reservoir with no ready task to take
 };
 
@@ -55,8 +56,11 @@ class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
 
-  /// A robot joins in the reservoir, free from the current tick. Returns its id.
-  int32_t add_robot();
+  /// A robot joins, free from the current tick, and returns its id. It is in
+  /// the reservoir, or, when a build resumes after a failure or a restart,
+  /// on `cell`: then its first trip takes it off the grid, planned before
+  /// any new work, closest to the boundary first.
+  int32_t add_robot(int32_t cell = kNobody);
   /// The robot leaves the next time it is back in the reservoir; the rest of
   /// its task, if any, goes back to the ready set.
   void remove_robot(int32_t robot);
@@ -72,6 +76,10 @@ class Coordinator {
   const HeightMap& heights() const { return heights_; }
   int32_t robots_ever() const { return static_cast<int32_t>(robots_.size()); }
   int32_t robots_active() const;
+  bool active(int32_t robot) const { return robots_[robot].active; }
+  /// The tick at which trip `trip` of the task graph acts, or -1 if it is
+  /// not planned yet.
+  int64_t action_tick(int64_t trip) const { return action_tick_[trip]; }
   const CoordinatorStats& stats() const { return stats_; }
   int64_t trips_left() const { return static_cast<int64_t>(graph_.trips.size()) - trips_planned_; }
 
@@ -80,6 +88,7 @@ class Coordinator {
     bool active = true;
     bool leaving = false;
     int32_t task = -1;                 ///< the task it works on, or -1
+    int32_t parked_on = kNobody;       ///< the cell it was found on, until its way out is planned
     int64_t free_from = 0;             ///< time it is back in the reservoir
     std::deque<ScheduleEvent> events;  ///< of its current trip, still to come
   };
@@ -88,6 +97,7 @@ class Coordinator {
     int32_t waiting_for = 0;
   };
   void assign(int32_t robot);
+  void evacuate_parked();
   PlannedTrip plan_for(int32_t robot, int32_t task) const;
   void commit(int32_t robot, int32_t task, const PlannedTrip& trip);
   void push_ready(int32_t task);
@@ -101,6 +111,7 @@ class Coordinator {
   std::vector<TaskState> tasks_;
   std::priority_queue<std::pair<int64_t, int32_t>> ready_;  // (priority, -task)
   int64_t trips_planned_ = 0;
+  std::vector<int64_t> action_tick_;
   CoordinatorStats stats_;
 };
 

@@ -23,7 +23,8 @@ class Reservations {
   const Grid& grid() const { return grid_; }
   /// Height of `cell` at the start of tick `time`, counting promised actions.
   int32_t height(int32_t cell, int64_t time) const;
-  /// The robot on `cell` at the start of tick `time`, or kNobody.
+  /// The robot on `cell` at the start of tick `time`, or kNobody. A parked
+  /// robot occupies its cell at every time.
   int32_t occupant(int32_t cell, int64_t time) const;
   /// True if a block action on `cell` at tick `time - 1` or `time` forbids
   /// anyone from standing there at `time`.
@@ -35,6 +36,9 @@ class Reservations {
   int64_t quiet_from() const { return quiet_from_; }
 
   void reserve_position(int32_t robot, int32_t cell, int64_t time);
+  /// A robot found on the grid with no trip yet holds its cell until unparked.
+  void park(int32_t robot, int32_t cell) { parked_[cell] = robot; }
+  void unpark(int32_t cell) { parked_[cell] = kNobody; }
   /// Promises a block action on `cell` at tick `tick`; requires tick > last_use(cell).
   void reserve_action(int32_t cell, int64_t tick, int32_t delta);
   void extend_quiet_from(int64_t time);
@@ -55,6 +59,7 @@ class Reservations {
   std::vector<std::vector<Stay>> stays_;      // per cell, sorted by time
   std::vector<std::vector<Change>> changes_;  // per cell, sorted by tick
   std::vector<int64_t> last_use_;
+  std::vector<int32_t> parked_;
   int64_t quiet_from_ = 0;
 };
 

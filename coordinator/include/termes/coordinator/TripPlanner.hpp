@@ -14,7 +14,12 @@ struct TripRequest {
   int32_t robot = 0;
   Op op = Op::Add;
   int32_t cell = 0;
-  int64_t earliest = 0;  ///< the robot leaves the reservoir no earlier than this
+  int64_t earliest = 0;  ///< the trip starts no earlier than this
+  /// Where the robot is at `earliest`: the reservoir, or a cell. A robot
+  /// found on the grid (after a restart or a failure) is evacuated: its trip
+  /// only goes back to the reservoir, and `op` and `cell` are ignored.
+  int32_t start_cell = kNobody;
+  bool evacuate() const { return start_cell != kNobody; }
 };
 
 /// A whole trip, reservoir to reservoir, free of conflicts with every
@@ -40,6 +45,7 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
 
 /// Writes the trip into the table: the robot's cells at every time, and its
 /// block action.
-void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time);
+void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time,
+                  int32_t start_cell = kNobody);
 
 }  // namespace termes::coordinator

@@ -19,4 +19,13 @@ namespace termes::planner {
 Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
                           const PlannerOptions& options = {});
 
+/// The rest of a build from wherever it stands: the same reconfiguration,
+/// from `current` (workspace-sized heights, e.g. the world after a robot
+/// failed or the coordinator restarted) to `original`'s target, on
+/// `original`'s workspace without further padding, so that the robots'
+/// boundary stays where it is. Throws InputError if the sizes differ or a
+/// cell is too high for a ramp to reach it inside the workspace.
+Plan plan_resumption(const Plan& original, const HeightMap& current,
+                     const PlannerOptions& options = {});
+
 }  // namespace termes::planner

@@ -2,17 +2,23 @@
 #include <cstdint>
 #include <vector>
 
-#include "termes/coordinator/Coordinator.hpp"
+#include "termes/coordinator/Build.hpp"
 #include "termes/core/Plan.hpp"
 #include "termes/core/Schedule.hpp"
 #include "termes/planner/TaskGraph.hpp"
 
 namespace termes::sim {
 
-/// A change to the team between ticks.
+/// Something that happens between ticks.
 struct TeamChange {
+  enum class Kind {
+    Join,     ///< a new robot joins in the reservoir
+    Leave,    ///< `robot` leaves the next time it is back in the reservoir
+    Restart,  ///< the coordinator restarts and resumes from the world as it stands
+  };
   int64_t tick = 0;
-  int32_t robot = -1;  ///< the robot that leaves; -1 = a new robot joins
+  Kind kind = Kind::Join;
+  int32_t robot = -1;
 };
 
 /// What to simulate.
@@ -20,7 +26,7 @@ struct SimOptions {
   int32_t robots = 1;
   planner::TaskGraphOptions tasks;
   coordinator::CoordinatorOptions coordinator;
-  std::vector<TeamChange> changes;  ///< joins and departures, applied before their tick
+  std::vector<TeamChange> changes;  ///< applied before their tick
 };
 
 /// What a simulation produced and measured.
@@ -34,6 +40,7 @@ struct SimResult {
   int64_t plan_ticks = 0;  ///< one robot walking the plan's own routes, trip after trip
   int64_t critical_path_ticks = 0;
   coordinator::CoordinatorStats stats;
+  int64_t resumptions = 0;  ///< coordinator restarts the build resumed from
   /// Coordinator time per tick: over every tick, and over the ticks in
   /// which it planned at least one trip (the others cost next to nothing).
   double median_tick_seconds = 0;
