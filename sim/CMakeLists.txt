@@ -3,6 +3,7 @@
 add_library(termes_sim
   src/PlanChecker.cpp
   src/ScheduleChecker.cpp
+  src/WorldModel.cpp
   src/WorldRules.cpp)
 add_library(termes::sim ALIAS termes_sim)
 target_include_directories(termes_sim PUBLIC include)

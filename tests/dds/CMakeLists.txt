@@ -10,8 +10,9 @@ target_link_libraries(termes_dds_robot PRIVATE termes::dds termes_warnings)
 add_executable(termes_dds_tests
   test_convert.cpp
   test_topics.cpp
-  test_transport.cpp)
-target_link_libraries(termes_dds_tests PRIVATE termes::dds GTest::gtest GTest::gmock GTest::gtest_main fmt::fmt
+  test_transport.cpp
+  test_world_model.cpp)
+target_link_libraries(termes_dds_tests PRIVATE termes::dds termes::sim GTest::gtest GTest::gmock GTest::gtest_main fmt::fmt
   termes_warnings)
 target_include_directories(termes_dds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(termes_dds_tests PRIVATE
