@@ -35,13 +35,26 @@ class Search {
         delta_(req.evacuate()      ? 0
                : req.op == Op::Add ? 1
                                    : -1) {
-    outside_ok_ = g_.is_boundary(req.cell);
     int32_t nb[4];
     const int k = g_.neighbours(req.cell, nb);
     best_nb_ = g_.rows + g_.cols;
     for (int i = 0; i < k; ++i) best_nb_ = std::min(best_nb_, boundary_distance(g_, nb[i]));
-    min_in_ = outside_ok_ ? 0 : 1 + best_nb_;
     action_from_ = table.last_use(req.cell) + 1;
+    // Nobody else touches the target from action_from_ on, so the height the
+    // robot must stand at is known now: level with it to add, one below to
+    // remove.
+    const int32_t target = table.height(req.cell, action_from_);
+    stand_height_ = req.evacuate() ? 0 : req.op == Op::Add ? target : target - 1;
+    outside_ok_ = g_.is_boundary(req.cell) && stand_height_ == 0;
+    // Climbing to the standing height takes a move per block past the first.
+    const int32_t climb = std::max(best_nb_, stand_height_ - 1);
+    min_in_ = outside_ok_ ? 0 : 1 + climb;
+    out_after_ = climb + 1;
+    // Boundary cells, most promising first, for entering lazily.
+    for (int32_t c = 0; c < g_.cells(); ++c)
+      if (g_.is_boundary(c)) entries_.push_back(c);
+    std::stable_sort(entries_.begin(), entries_.end(),
+                     [&](int32_t a, int32_t b) { return entry_heuristic(a) < entry_heuristic(b); });
   }
 
   int64_t min_in() const { return min_in_; }
@@ -50,6 +63,7 @@ class Search {
   std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions) {
     nodes_.clear();
     seen_.clear();
+    cursors_.clear();
     open_ = {};
     t0_ = start;
     quiet_ = std::max({t_.quiet_from(), action_from_, start});
@@ -59,6 +73,11 @@ class Search {
     while (!open_.empty()) {
       const auto [f, on_grid, neg_time, id] = open_.top();
       open_.pop();
+      if (id < 0) {  // the next boundary cell an off-grid robot could enter
+        if (++expansions > max_expansions) return std::nullopt;
+        enter_next(-id - 1);
+        continue;
+      }
       const Node n = nodes_[id];
       const Best& b = seen_[key(n)];
       if (b.closed || b.time != n.time || b.on_grid != n.on_grid) continue;  // stale
@@ -87,15 +106,26 @@ class Search {
     return legal && t_.occupant(req_.cell, tick) == kNobody &&
            t_.occupant(req_.cell, tick + 1) == kNobody;
   }
-  int64_t heuristic(int32_t cell, bool acted) const {
-    if (cell == kOff) return acted ? 0 : outside_ok_ ? 1 : min_in_ + 1 + best_nb_ + 1;
-    const int64_t out = boundary_distance(g_, cell) + 1;
+  // Ticks still needed at least, from `cell` at height `h`: every move
+  // changes the height by at most one, and the exit is at height <= 1.
+  // Consistent, since a move changes each term by at most one.
+  int64_t heuristic(int32_t cell, int32_t h, bool acted) const {
+    if (cell == kOff) return acted ? 0 : outside_ok_ ? 1 : min_in_ + 1 + out_after_;
+    const int64_t out = std::max(boundary_distance(g_, cell), h - 1) + 1;
     if (acted) return out;
     const int64_t man =
         std::abs(g_.row(cell) - g_.row(req_.cell)) + std::abs(g_.col(cell) - g_.col(req_.cell));
-    int64_t h = std::max<int64_t>(man - 1, 0) + 1 + best_nb_ + 1;
-    if (outside_ok_) h = std::min(h, out + 1);
-    return h;
+    int64_t rest = std::max<int64_t>({man - 1, std::abs(h - stand_height_), 0}) + 1 + out_after_;
+    if (outside_ok_) rest = std::min(rest, out + 1);
+    return rest;
+  }
+  int64_t heuristic(const Node& n) const {
+    return heuristic(n.cell, n.cell == kOff ? 0 : height(n.cell, n.time, n.acted), n.acted);
+  }
+  // A lower bound for entering boundary cell b at any time: it is at most
+  // one block high when a robot steps onto it.
+  int64_t entry_heuristic(int32_t b) const {
+    return heuristic(b, std::min(1, stand_height_), false);
   }
   // States after the world goes quiet are merged across time: arriving
   // earlier at a static world is never worse.
@@ -120,7 +150,7 @@ class Search {
       b.on_grid = n.on_grid;
     }
     nodes_.push_back(n);
-    const int64_t f = (n.time - t0_) + heuristic(n.cell, n.acted);
+    const int64_t f = (n.time - t0_) + heuristic(n);
     open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
   }
   void expand(int32_t id, const Node& n) {
@@ -128,19 +158,10 @@ class Search {
     if (n.cell == kOff) {
       if (t < quiet_) push(Node{t + 1, kOff, id, n.acted, Step::Wait});
       if (!n.acted && outside_ok_ && can_act(0, t)) push(Node{t + 1, kOff, id, 1, Step::Act});
-      // Enter along the boundary.
-      const auto try_enter = [&](int32_t b) {
-        if (WorldEntry(height(b, t, n.acted)) && free_at(b, t + 1))
-          push(Node{t + 1, b, id, n.acted, Step::Enter});
-      };
-      for (int32_t c = 0; c < g_.cols; ++c) {
-        try_enter(g_.index(0, c));
-        if (g_.rows > 1) try_enter(g_.index(g_.rows - 1, c));
-      }
-      for (int32_t r = 1; r + 1 < g_.rows; ++r) {
-        try_enter(g_.index(r, 0));
-        if (g_.cols > 1) try_enter(g_.index(r, g_.cols - 1));
-      }
+      // Entering is generated lazily, best boundary cell first: an
+      // off-grid state has as many successors as the boundary has cells,
+      // and the search needs only the first few.
+      if (!entries_.empty()) push_cursor(Cursor{id, 0});
       return;
     }
     const int32_t here = height(n.cell, t, n.acted);
@@ -162,6 +183,25 @@ class Search {
     }
   }
   static bool WorldEntry(int32_t h) { return h <= 1; }
+
+  struct Cursor {
+    int32_t off_node;  // the off-grid state it enters from
+    int32_t next;      // index into entries_
+  };
+  void push_cursor(Cursor c) {
+    const Node& n = nodes_[c.off_node];
+    const int64_t f = (n.time + 1 - t0_) + entry_heuristic(entries_[c.next]);
+    cursors_.push_back(c);
+    open_.emplace(f, n.on_grid, -(n.time + 1), -static_cast<int32_t>(cursors_.size()));
+  }
+  void enter_next(int32_t cursor) {
+    const Cursor c = cursors_[cursor];
+    const Node n = nodes_[c.off_node];
+    const int32_t b = entries_[c.next];
+    if (WorldEntry(height(b, n.time, n.acted)) && free_at(b, n.time + 1))
+      push(Node{n.time + 1, b, c.off_node, n.acted, Step::Enter});
+    if (c.next + 1 < static_cast<int32_t>(entries_.size())) push_cursor({c.off_node, c.next + 1});
+  }
 
   PlannedTrip build(int32_t id, int64_t expansions) const {
     PlannedTrip trip;
@@ -205,10 +245,14 @@ class Search {
   bool outside_ok_ = false;
   int32_t best_nb_ = 0;
   int64_t min_in_ = 0;
+  int32_t stand_height_ = 0;
+  int64_t out_after_ = 0;
   int64_t action_from_ = 0;
   int64_t t0_ = 0;
   int64_t quiet_ = 0;
   std::vector<Node> nodes_;
+  std::vector<int32_t> entries_;
+  std::vector<Cursor> cursors_;
   struct Best {
     int64_t time;
     int32_t on_grid;
