@@ -145,13 +145,18 @@ void Coordinator::assign(int32_t robot) {
     return;
   }
   size_t best = 0;
-  PlannedTrip best_trip;
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    PlannedTrip trip = plan_for(robot, candidates[i]);
-    stats_.expansions += trip.expansions;
-    if (i == 0 || trip.end < best_trip.end) {
+  PlannedTrip best_trip = plan_for(robot, candidates[0]);
+  stats_.expansions += best_trip.expansions;
+  for (size_t i = 1; i < candidates.size(); ++i) {
+    // Only a trip that ends sooner matters, so the search stops once none can.
+    const planner::Trip& t =
+        graph_.trips[graph_.tasks[candidates[i]].first_trip + tasks_[candidates[i]].next_trip];
+    auto trip = plan_trip(table_, TripRequest{robot, t.op, t.cell, now_}, options_.max_expansions,
+                          best_trip.end);
+    if (trip) {
+      stats_.expansions += trip->expansions;
       best = i;
-      best_trip = std::move(trip);
+      best_trip = std::move(*trip);
     }
   }
   for (size_t i = 0; i < candidates.size(); ++i)

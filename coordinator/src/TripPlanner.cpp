@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <queue>
-#include <unordered_map>
 
 namespace termes::coordinator {
 
@@ -15,6 +15,71 @@ enum class Step : int8_t { Start, Wait, Enter, Move, Act, Exit };
 int32_t boundary_distance(const Grid& g, int32_t cell) {
   const int32_t r = g.row(cell), c = g.col(cell);
   return std::min({r, c, g.rows - 1 - r, g.cols - 1 - c});
+}
+
+// The best cost found per search state: open addressing with linear
+// probing, reused from search to search (a stamp marks the live slots), since
+// a trip search touches thousands of states and a node-based hash map spent
+// most of the time allocating.
+class SeenTable {
+ public:
+  struct Slot {
+    uint64_t key;
+    int64_t time;
+    int32_t on_grid;
+    uint32_t stamp;
+    bool closed;
+  };
+  void clear() {
+    size_ = 0;
+    if (++stamp_ == 0) {  // the stamp wrapped: really empty the slots once
+      for (Slot& sl : slots_) sl.stamp = 0;
+      stamp_ = 1;
+    }
+    if (slots_.empty()) grow(1 << 12);
+  }
+  /// The slot for `key`, and whether it was just created.
+  std::pair<Slot*, bool> find_or_insert(uint64_t key) {
+    if (2 * (size_ + 1) > slots_.size()) grow(slots_.size() * 2);
+    Slot* sl = probe(key);
+    if (sl->stamp == stamp_) return {sl, false};
+    *sl = Slot{key, 0, 0, stamp_, false};
+    ++size_;
+    return {sl, true};
+  }
+  Slot& at(uint64_t key) { return *probe(key); }
+
+ private:
+  Slot* probe(uint64_t key) {
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = (key * 0x9E3779B97F4A7C15ull) >> 20;; ++i) {
+      Slot& sl = slots_[i & mask];
+      if (sl.stamp != stamp_ || sl.key == key) return &sl;
+    }
+  }
+  void grow(size_t capacity) {
+    std::vector<Slot> old;
+    old.swap(slots_);
+    slots_.assign(capacity, Slot{0, 0, 0, 0, false});
+    const uint32_t live = stamp_;
+    stamp_ = 1;
+    size_ = 0;
+    for (const Slot& sl : old)
+      if (sl.stamp == live) {
+        Slot moved = sl;
+        moved.stamp = stamp_;
+        *probe(sl.key) = moved;
+        ++size_;
+      }
+  }
+  std::vector<Slot> slots_;
+  uint32_t stamp_ = 1;
+  size_t size_ = 0;
+};
+
+SeenTable& seen_table() {
+  static thread_local SeenTable table;
+  return table;
 }
 
 struct Node {
@@ -60,7 +125,8 @@ class Search {
   int64_t min_in() const { return min_in_; }
   int64_t action_from() const { return action_from_; }
 
-  std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions) {
+  std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions,
+                                 int64_t end_before = std::numeric_limits<int64_t>::max()) {
     nodes_.clear();
     seen_.clear();
     cursors_.clear();
@@ -73,15 +139,17 @@ class Search {
     while (!open_.empty()) {
       const auto [f, on_grid, neg_time, id] = open_.top();
       open_.pop();
+      // Every trip left ends at f or later: none beats the bound.
+      if (f + t0_ >= end_before) return std::nullopt;
       if (id < 0) {  // the next boundary cell an off-grid robot could enter
         if (++expansions > max_expansions) return std::nullopt;
         enter_next(-id - 1);
         continue;
       }
       const Node n = nodes_[id];
-      const Best& b = seen_[key(n)];
+      SeenTable::Slot& b = seen_.at(key(n));
       if (b.closed || b.time != n.time || b.on_grid != n.on_grid) continue;  // stale
-      seen_[key(n)].closed = true;
+      b.closed = true;
       if (n.cell == kOff && n.acted) return build(id, expansions);
       if (++expansions > max_expansions) return std::nullopt;
       expand(id, n);
@@ -142,13 +210,11 @@ class Search {
     const auto parent_on_grid = n.parent >= 0 ? nodes_[n.parent].on_grid : 0;
     const bool was_on = n.parent >= 0 && nodes_[n.parent].cell != kOff;
     n.on_grid = parent_on_grid + (was_on ? 1 : 0);
-    auto [it, fresh] = seen_.try_emplace(key(n), Best{n.time, n.on_grid, false});
-    if (!fresh) {
-      Best& b = it->second;
-      if (b.closed || std::pair(b.time, b.on_grid) <= std::pair(n.time, n.on_grid)) return;
-      b.time = n.time;
-      b.on_grid = n.on_grid;
-    }
+    auto [b, fresh] = seen_.find_or_insert(key(n));
+    if (!fresh && (b->closed || std::pair(b->time, b->on_grid) <= std::pair(n.time, n.on_grid)))
+      return;
+    b->time = n.time;
+    b->on_grid = n.on_grid;
     nodes_.push_back(n);
     const int64_t f = (n.time - t0_) + heuristic(n);
     open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
@@ -253,12 +319,7 @@ class Search {
   std::vector<Node> nodes_;
   std::vector<int32_t> entries_;
   std::vector<Cursor> cursors_;
-  struct Best {
-    int64_t time;
-    int32_t on_grid;
-    bool closed;
-  };
-  std::unordered_map<uint64_t, Best> seen_;
+  SeenTable& seen_ = seen_table();
   using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
 };
@@ -266,14 +327,15 @@ class Search {
 }  // namespace
 
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
-                                     int64_t max_expansions) {
+                                     int64_t max_expansions, int64_t end_before) {
   Search search(table, request);
   // Leaving earlier than the action's first possible tick minus the
   // shortest walk in would only mean waiting on the grid.
   const int64_t start = request.evacuate()
                             ? request.earliest
                             : std::max(request.earliest, search.action_from() - search.min_in());
-  if (auto trip = search.run(start, max_expansions)) return trip;
+  if (auto trip = search.run(start, max_expansions, end_before)) return trip;
+  if (end_before != std::numeric_limits<int64_t>::max()) return std::nullopt;
   const int64_t quiet = std::max(request.earliest, table.quiet_from());
   auto trip = search.run(quiet, int64_t{1} << 40);
   if (trip) {

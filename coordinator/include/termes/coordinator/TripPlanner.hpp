@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -39,9 +40,12 @@ struct PlannedTrip {
 /// is static, so states there are merged across time and the search is
 /// finite. If `max_expansions` runs out it plans again from quiet_from(),
 /// which always succeeds when the trip is legal on the heights the world
-/// settles to. Returns nullopt only if it is not.
+/// settles to. Returns nullopt only if it is not. With `end_before`, it
+/// looks only for a trip back before that time (no fallback), and returns
+/// nullopt as soon as none can be: a cheap way to compare alternatives.
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
-                                     int64_t max_expansions);
+                                     int64_t max_expansions,
+                                     int64_t end_before = std::numeric_limits<int64_t>::max());
 
 /// Writes the trip into the table: the robot's cells at every time, and its
 /// block action.
