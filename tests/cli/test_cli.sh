@@ -185,6 +185,31 @@ expect_bad_input "check-schedule of a missing file" check-schedule "$TMP/no_such
 expect_bad_input "check-schedule of a plan file" check-schedule "$PLAN" -- \
   'unsupported format "termes-plan/1"'
 
+# --- sim ---------------------------------------------------------------------
+TAJ="$DATA/taj_mahal.txt"
+run sim "$TAJ" --robots 3 -o "$TMP/taj3.json"
+if [ "$rc" -eq 0 ] && grep -q '^robots=3 tree=rmst operations=278 makespan=' "$TMP/out" &&
+  grep -q 'checked=yes' "$TMP/out"; then
+  pass "sim taj_mahal with 3 robots"
+else
+  fail "sim taj_mahal with 3 robots (exit $rc: $(head -c 300 "$TMP/out" "$TMP/err"))"
+fi
+makespan=$(sed -n 's/.* makespan=\([0-9]*\) .*/\1/p' "$TMP/out")
+run check-schedule "$TMP/taj3.json"
+check "check-schedule accepts what sim wrote, with the same makespan" \
+  grep -q "^legal: makespan=$makespan operations=278 robots=3" "$TMP/out"
+run plan "$TAJ" -o "$TMP/taj_plan.json" -q
+run sim "$TMP/taj_plan.json" -k 2 --leave 100:0 --join 200 --restart 300
+check "sim of a plan file with a departure, a join and a restart" \
+  grep -q '^robots=3 tree=rmst operations=278 .*resumptions=1 .*checked=yes' "$TMP/out"
+expect_bad_input "sim --leave without a robot" sim "$TAJ" --leave 12 -- '--leave: "12" is not TICK:ROBOT'
+expect_bad_input "sim --leave of a robot that never exists" sim "$TAJ" -k 2 --leave 5:7 -- \
+  "robot 7 never exists"
+expect_bad_input "sim --objective makespan with --tree" sim "$TAJ" --objective makespan --tree mst -- \
+  "--objective makespan chooses the tree itself"
+expect_bad_input "sim when every robot leaves" sim "$TAJ" -k 1 --leave 0:0 -- \
+  "every robot left before the build was done"
+
 # --- bad structure files ------------------------------------------------------
 expect_bad_input "missing structure file" plan "$TMP/no_such_file.txt" -- "$TMP/no_such_file.txt"
 printf '1 2\n3 -4\n' >"$TMP/negative.txt"
