@@ -39,7 +39,9 @@ set_target_properties(termes_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(termes_dds
   src/Convert.cpp
+  src/Node.cpp
   src/Participant.cpp
+  src/RobotRoster.cpp
   src/Topics.cpp)
 add_library(termes::dds ALIAS termes_dds)
 target_include_directories(termes_dds PUBLIC include)

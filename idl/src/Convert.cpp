@@ -139,6 +139,7 @@ wire::Assignment_ to_wire(const Assignment& a, const Grid& grid) {
   m.col(col_of(grid, a.cell));
   m.carry(a.carry && a.action == RobotAction::Enter);
   m.tick(a.tick);
+  m.tick_robots(a.tick_robots);
   return m;
 }
 
@@ -158,6 +159,10 @@ Decoded<Assignment> from_wire(const wire::Assignment_& m, const Grid& grid) {
   if (m.carry() && *action != RobotAction::Enter) {
     return refuse<Assignment>(type, "carry is set on an action other than enter");
   }
+  if (m.tick_robots() < 1 || m.tick_robots() > limits::kMaxRobots) {
+    return refuse<Assignment>(type, fmt::format("tick_robots {} is outside [1, {}]",
+                                                m.tick_robots(), limits::kMaxRobots));
+  }
   Assignment a;
   a.robot = m.robot_id();
   a.sequence = m.sequence_number();
@@ -165,6 +170,7 @@ Decoded<Assignment> from_wire(const wire::Assignment_& m, const Grid& grid) {
   a.action = *action;
   a.cell = *cell;
   a.carry = m.carry();
+  a.tick_robots = m.tick_robots();
   return a;
 }
 
@@ -224,6 +230,16 @@ wire::WorldState_ to_wire(const WorldSnapshot& w) {
     m.change_col(-1);
     m.change_delta(0);
   }
+  m.tick(w.tick);
+  m.rejected(w.rejected);
+  m.pending(w.pending);
+  for (const WorldRobot& r : w.robots) {
+    m.robot_ids().push_back(r.robot);
+    m.robot_rows().push_back(row_of(grid, r.cell));
+    m.robot_cols().push_back(col_of(grid, r.cell));
+    m.robot_carrying().push_back(r.carrying);
+    m.robot_sequences().push_back(r.sequence);
+  }
   return m;
 }
 
@@ -277,6 +293,56 @@ Decoded<WorldSnapshot> from_wire(const wire::WorldState_& m) {
                             m.change_col()));
     }
     w.last_change = WorldChange{m.change_robot_id(), cell, m.change_delta()};
+  }
+  if (m.tick() < 0 || m.tick() > limits::kMaxMakespan) {
+    return refuse<WorldSnapshot>(
+        type, fmt::format("tick {} is outside [0, {}]", m.tick(), limits::kMaxMakespan));
+  }
+  if (m.pending() < 0 || m.pending() > limits::kMaxRobots) {
+    return refuse<WorldSnapshot>(
+        type, fmt::format("pending {} is outside [0, {}]", m.pending(), limits::kMaxRobots));
+  }
+  w.tick = m.tick();
+  w.rejected = m.rejected();
+  w.pending = m.pending();
+  const size_t robots = m.robot_ids().size();
+  if (m.robot_rows().size() != robots || m.robot_cols().size() != robots ||
+      m.robot_carrying().size() != robots || m.robot_sequences().size() != robots) {
+    return refuse<WorldSnapshot>(
+        type, fmt::format("robot sequences of different lengths: {} ids, {} rows, {} cols, {} "
+                          "carrying, {} sequences",
+                          robots, m.robot_rows().size(), m.robot_cols().size(),
+                          m.robot_carrying().size(), m.robot_sequences().size()));
+  }
+  if (robots > static_cast<size_t>(limits::kMaxRobots)) {
+    return refuse<WorldSnapshot>(type, fmt::format("{} robots; at most {}", robots,
+                                                   limits::kMaxRobots));
+  }
+  w.robots.reserve(robots);
+  std::vector<bool> occupied(static_cast<size_t>(cells), false);
+  for (size_t i = 0; i < robots; ++i) {
+    WorldRobot r;
+    r.robot = m.robot_ids()[i];
+    if (auto p = robot_problem(r.robot); !p.empty()) return refuse<WorldSnapshot>(type, p);
+    if (!w.robots.empty() && r.robot <= w.robots.back().robot) {
+      return refuse<WorldSnapshot>(
+          type, fmt::format("robot_ids are not strictly increasing at robot {}", r.robot));
+    }
+    const int32_t row = m.robot_rows()[i], col = m.robot_cols()[i];
+    if (row != -1 || col != -1) {
+      if (auto p = cell_problem(grid, row, col); !p.empty())
+        return refuse<WorldSnapshot>(type, fmt::format("robot {}: {}", r.robot, p));
+      r.cell = grid.index(row, col);
+      if (occupied[static_cast<size_t>(r.cell)]) {
+        return refuse<WorldSnapshot>(
+            type, fmt::format("robot {} stands on ({}, {}), which another robot occupies",
+                              r.robot, row, col));
+      }
+      occupied[static_cast<size_t>(r.cell)] = true;
+    }
+    r.carrying = m.robot_carrying()[i];
+    r.sequence = m.robot_sequences()[i];
+    w.robots.push_back(r);
   }
   w.heights.resize(m.rows(), m.cols());
   std::copy(m.heights().begin(), m.heights().end(), w.heights.data());

@@ -34,6 +34,19 @@ constexpr uint32_t kLoopbackPeerRange = 32;
 
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos;
+  if (options.transport == TransportProfile::Xml) {
+    // Loaded before the participant exists: Fast DDS applies XML profiles
+    // only then.
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (factory->load_XML_profiles_file(options.xml_file) != ReturnCode::RETCODE_OK) {
+      throw DdsError(fmt::format("cannot load the Fast DDS XML profiles in {}", options.xml_file));
+    }
+    if (factory->get_participant_qos_from_profile(kXmlParticipantProfile, qos) !=
+        ReturnCode::RETCODE_OK) {
+      throw DdsError(fmt::format("{} has no participant profile named \"{}\"", options.xml_file,
+                                 kXmlParticipantProfile));
+    }
+  }
   qos.name(options.name);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = to_duration(options.lease);

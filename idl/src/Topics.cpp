@@ -77,6 +77,11 @@ std::string_view type_name(Topic topic) {
 
 fdds::DataWriterQos writer_qos(Topic topic) {
   auto qos = common_qos<fdds::DataWriterQos>(topic);
+  if (qos_of(topic).reliable) {
+    // Fast DDS heartbeats every 3 s by default, so a lost fragment could
+    // stall a lockstep tick that long; the fleet's samples are small and few.
+    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(kReliableHeartbeat);
+  }
   if (qos_of(topic).robot_state) {
     // WLP asserts automatic liveliness this often; well inside the lease.
     qos.liveliness().announcement_period = to_duration(kRobotLivelinessLease / 4);

@@ -87,6 +87,24 @@ class Reader {
     }
     return out;
   }
+  /// One sample taken with its SampleInfo. `valid` is false for a change of
+  /// instance state without data (disposed, or no writers alive); then only
+  /// the key fields of `sample` are meaningful.
+  struct Taken {
+    Msg sample;
+    fdds::SampleInfo info;
+    bool valid() const { return info.valid_data; }
+  };
+  /// Takes every sample waiting, in arrival order, including the
+  /// instance-state changes take() skips.
+  std::vector<Taken> take_with_info() {
+    std::vector<Taken> out;
+    Taken t;
+    while (reader_->take_next_sample(&t.sample, &t.info) == ReturnCode::RETCODE_OK) {
+      out.push_back(t);
+    }
+    return out;
+  }
   /// Blocks until a sample is unread or `timeout` passes; true if one is.
   bool wait(std::chrono::nanoseconds timeout) {
     const auto ns = timeout.count();

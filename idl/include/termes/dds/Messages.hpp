@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "termes/core/HeightMap.hpp"
 #include "termes/core/Schedule.hpp"
@@ -37,10 +38,13 @@ struct Assignment {
   int32_t cell =
       -1;  ///< the cell entered, moved to, placed on or removed from; -1 for exit and wait
   bool carry = false;  ///< an enter brings a block from the reservoir
+  /// Robots that act in this tick, this one included (1..kMaxRobots): the
+  /// world settles the tick once it has heard from them all.
+  int32_t tick_robots = 1;
 
   /// The coordinator's event `e` as the robot's assignment number `sequence`.
-  static Assignment of(const ScheduleEvent& e, uint64_t sequence) {
-    return {e.robot, sequence, e.tick, e.action, e.cell, e.carry};
+  static Assignment of(const ScheduleEvent& e, uint64_t sequence, int32_t tick_robots = 1) {
+    return {e.robot, sequence, e.tick, e.action, e.cell, e.carry, tick_robots};
   }
 };
 
@@ -63,12 +67,26 @@ struct WorldChange {
   int32_t delta = 1;
 };
 
-/// The heights of the whole workspace (topic rt/termes/world_state).
+/// One robot as the world knows it.
+struct WorldRobot {
+  int32_t robot = 0;
+  int32_t cell = -1;  ///< -1 = off-grid
+  bool carrying = false;
+  uint64_t sequence = 0;  ///< the last assignment of it the world settled; 0 = none
+
+  bool operator==(const WorldRobot&) const = default;
+};
+
+/// The world as it stands (topic rt/termes/world_state).
 struct WorldSnapshot {
   int32_t world = 0;
-  uint64_t version = 0;  ///< one more per change; 0 = the start
+  uint64_t version = 0;  ///< one more per block placed or removed; 0 = the start
   HeightMap heights;
   std::optional<WorldChange> last_change;  ///< absent at version 0
+  int64_t tick = 0;       ///< the next tick the world expects to settle
+  uint64_t rejected = 0;  ///< ticks refused because an action in them broke a rule
+  int32_t pending = 0;    ///< assignments seen for `tick` that are not settled yet
+  std::vector<WorldRobot> robots;  ///< by robot id, each once
 };
 
 /// How far a coordinator has got (topic rt/termes/build_progress).

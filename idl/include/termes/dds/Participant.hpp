@@ -27,7 +27,15 @@ enum class TransportProfile : uint8_t {
   /// the domain; no shared memory and no data sharing, so nothing is left in
   /// /dev/shm and runs on different domains never see each other. For tests.
   Loopback,
+  /// The participant profile "termes_participant" of a Fast DDS XML file
+  /// (ParticipantOptions::xml_file), e.g. deploy/profiles/*.xml: shared
+  /// memory only, or a discovery-server client for several hosts. The
+  /// discovery lease and the name still come from ParticipantOptions.
+  Xml,
 };
+
+/// The participant profile a Fast DDS XML file must define for Xml.
+inline constexpr const char* kXmlParticipantProfile = "termes_participant";
 
 /// Highest DDS domain id: the RTPS port mapping (7400 + 250 * domain + ...)
 /// leaves the 16-bit port range past it.
@@ -37,6 +45,7 @@ inline constexpr uint32_t kMaxDomainId = 232;
 struct ParticipantOptions {
   uint32_t domain_id = 0;  ///< 0..kMaxDomainId
   TransportProfile transport = TransportProfile::Default;
+  std::string xml_file;  ///< for TransportProfile::Xml
   /// Discovery lease: a participant that stops announcing itself for this
   /// long is dropped and its writers unmatched.
   std::chrono::milliseconds lease = kParticipantLease;

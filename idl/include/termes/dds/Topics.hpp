@@ -53,6 +53,10 @@ inline constexpr std::chrono::milliseconds kRobotLivelinessLease{1000};
 /// per lease.
 inline constexpr std::chrono::milliseconds kParticipantLease{1000};
 
+/// Heartbeat period of every reliable writer: the longest a lost sample
+/// waits for its repair.
+inline constexpr std::chrono::milliseconds kReliableHeartbeat{100};
+
 /// DataWriter QoS of `topic`:
 /// - Assignment: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per robot. The
 ///   coordinator has at most one outstanding assignment per robot (it sends
@@ -74,6 +78,7 @@ inline constexpr std::chrono::milliseconds kParticipantLease{1000};
 ///   last assignment it executed), so old results are not replayed to it.
 /// - BuildProgress: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per coordinator,
 ///   so a dashboard that starts late shows the current progress at once.
+/// Reliable writers heartbeat every kReliableHeartbeat.
 /// Every keyed topic raises max_instances (see kMaxRobotInstances) and keeps
 /// max_samples = max_instances * max_samples_per_instance, as Fast DDS
 /// refuses to create an entity with fewer.
