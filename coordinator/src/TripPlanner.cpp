@@ -123,6 +123,33 @@ class Search {
   }
 
   int64_t min_in() const { return min_in_; }
+  // Ticks from the reservoir to a standing cell by the shortest legal walk
+  // on the heights as they will be when the action may first happen; the
+  // lower bound min_in() if no standing cell is reachable on them.
+  int64_t walk_in() const {
+    if (outside_ok_) return 0;
+    const int32_t n = g_.cells();
+    std::vector<int32_t> dist(n, -1), queue;
+    queue.reserve(n);
+    auto h = [&](int32_t c) { return t_.height(c, action_from_); };
+    for (int32_t c = 0; c < n; ++c)
+      if (g_.is_boundary(c) && h(c) <= 1) {
+        dist[c] = 1;
+        queue.push_back(c);
+      }
+    int32_t nb[4];
+    for (size_t i = 0; i < queue.size(); ++i) {
+      const int32_t v = queue[i];
+      if (g_.adjacent(v, req_.cell) && h(v) == stand_height_) return dist[v];
+      const int k = g_.neighbours(v, nb);
+      for (int j = 0; j < k; ++j)
+        if (dist[nb[j]] < 0 && nb[j] != req_.cell && std::abs(h(nb[j]) - h(v)) <= 1) {
+          dist[nb[j]] = dist[v] + 1;
+          queue.push_back(nb[j]);
+        }
+    }
+    return min_in_;
+  }
   int64_t action_from() const { return action_from_; }
 
   std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions,
@@ -333,7 +360,7 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
   // shortest walk in would only mean waiting on the grid.
   const int64_t start = request.evacuate()
                             ? request.earliest
-                            : std::max(request.earliest, search.action_from() - search.min_in());
+                            : std::max(request.earliest, search.action_from() - search.walk_in());
   if (auto trip = search.run(start, max_expansions, end_before)) return trip;
   if (end_before != std::numeric_limits<int64_t>::max()) return std::nullopt;
   const int64_t quiet = std::max(request.earliest, table.quiet_from());
