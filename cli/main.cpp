@@ -28,6 +28,14 @@
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
 
+#ifdef TERMES_WITH_DDS
+#include "termes/coordinator_node/CoordinatorNode.hpp"
+#include "termes/dds/Participant.hpp"
+#include "termes/robot_agent/Agent.hpp"
+#include "termes/world_node/Launch.hpp"
+#include "termes/world_node/WorldNode.hpp"
+#endif
+
 #ifndef TERMES_DATA_DIR
 #define TERMES_DATA_DIR "data"
 #endif
@@ -317,6 +325,23 @@ int run_sim(SimArgs args, bool tree_given) {
   return 0;
 }
 
+#ifdef TERMES_WITH_DDS
+/// --domain, --profile, --max-seconds and --partition of every fleet node.
+void add_node_options(CLI::App* app, termes::dds::NodeOptions& node) {
+  app->add_option("--domain", node.domain, "DDS domain id")
+      ->check(CLI::Range(0u, termes::dds::kMaxDomainId))
+      ->capture_default_str();
+  app->add_option("--profile", node.profile,
+                  "Transport: default (shared memory + UDP), loopback (UDP on 127.0.0.1), or a "
+                  "Fast DDS XML file with participant profile termes_participant (deploy/profiles)")
+      ->capture_default_str();
+  app->add_option("--max-seconds", node.max_seconds, "Stop after this many seconds (0 = never)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  app->add_option("--partition", node.partition, "DDS partition (empty = the default one)");
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -467,6 +492,70 @@ int main(int argc, char** argv) {
   gen->add_option("--seed", gen_seed, "Random seed")->capture_default_str();
   gen->add_option("-o,--output", gen_out, "Output file ('-' = stdout)")->capture_default_str();
 
+#ifdef TERMES_WITH_DDS
+  // The fleet (issue 5): thin shells over the node libraries.
+  world_node::WorldOptions world_options;
+  auto* worldc = app.add_subcommand(
+      "world", "The simulated world as a DDS node: judges and applies every tick (deploy/FLEET.md)");
+  worldc->add_option("input", world_options.input, "Structure file, or a termes-plan/1 file")
+      ->required();
+  worldc->add_option("--state", world_options.state_file,
+                     "Save the state here after every tick; start from it if it exists");
+  add_node_options(worldc, world_options.node);
+
+  coordinator_node::CoordinatorNodeOptions coord_options;
+  auto* coordc = app.add_subcommand(
+      "coordinator", "Drive a build over DDS: assignments out, results in (deploy/FLEET.md)");
+  coordc->add_option("input", coord_options.input, "Structure file, or a termes-plan/1 file")
+      ->required();
+  coordc->add_option("--tree", coord_options.tree, "Tree strategy for a structure: " + tree_names())
+      ->capture_default_str();
+  coordc->add_option("--task-size", coord_options.tasks.max_trips_per_task, "Most trips per task")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  coordc->add_option("--max-ticks", coord_options.max_ticks,
+                     "Give up after this many ticks (0 = 4 x the plan's ticks + 1000)")
+      ->check(CLI::Range(int64_t{0}, limits::kMaxMakespan))
+      ->capture_default_str();
+  add_node_options(coordc, coord_options.node);
+
+  robot_agent::AgentOptions agent_options;
+  auto* agentc = app.add_subcommand(
+      "agent", "Simulated robots as one DDS participant, one keyed instance each");
+  agentc->add_option("--id", agent_options.first_id, "Id of the first robot")
+      ->check(CLI::Range(0, limits::kMaxRobots - 1))
+      ->required();
+  agentc->add_option("--count", agent_options.count, "Robots in this process (ids id..id+count-1)")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  agentc->add_option("--time-scale", agent_options.time_scale,
+                     "Wall seconds per modelled second (0 = instant; TERMES durations: move 7.6 "
+                     "s, climb up 19.0, climb down 10.9, turn 6.4, pick up 5.6, place 21.6)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  add_node_options(agentc, agent_options.node);
+
+  world_node::LaunchOptions launch_options;
+  auto* launchc = app.add_subcommand(
+      "launch", "World, coordinator and agents as processes on this host; prints the result");
+  launchc->add_option("input", launch_options.input, "Structure file, or a termes-plan/1 file")
+      ->required();
+  launchc->add_option("-k,--robots", launch_options.robots, "Robots")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  launchc->add_option("--agents", launch_options.agents,
+                      "Agent processes (0 = one per robot, at most 8)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  launchc->add_option("--time-scale", launch_options.time_scale, "Passed to the agents")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  launchc->add_flag("--json", launch_options.json, "Print the results as one JSON object");
+  std::string launch_tree;
+  launchc->add_option("--tree", launch_tree, "Passed to the coordinator");
+  add_node_options(launchc, launch_options.node);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -492,6 +581,16 @@ int main(int argc, char** argv) {
       return bench::run_scale(std::cout, bench_options, self_path(argv[0]));
     }
     if (*optimal) return run_optimal(optimal_input, optimal_out, exact_options);
+#ifdef TERMES_WITH_DDS
+    if (*worldc) return world_node::run_world(world_options);
+    if (*coordc) return coordinator_node::run_coordinator(coord_options);
+    if (*agentc)
+      return robot_agent::run_agent(agent_options, robot_agent::simulated_drivers(agent_options));
+    if (*launchc) {
+      if (!launch_tree.empty()) launch_options.coordinator_args = {"--tree", launch_tree};
+      return world_node::run_launch(launch_options, self_path(argv[0]));
+    }
+#endif
     if (*gen) {
       const std::string text =
           format_structure(random_structure(gen_rows, gen_cols, gen_height, gen_empty, gen_seed));

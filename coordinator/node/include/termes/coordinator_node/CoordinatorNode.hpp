@@ -1,0 +1,44 @@
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "termes/dds/Node.hpp"
+#include "termes/planner/TaskGraph.hpp"
+#include "termes/robot_agent/ActionTimes.hpp"
+
+namespace termes::coordinator_node {
+
+/// Settings of termes coordinator.
+struct CoordinatorNodeOptions {
+  std::string input;         ///< a structure file or a termes-plan/1 file
+  std::string tree = "rmst"; ///< tree strategy for a structure (as termes sim)
+  planner::TaskGraphOptions tasks;
+  /// Give up after this many ticks (0: 4 x the plan's one-robot ticks +
+  /// 1000 after every start or resumption, as termes sim does).
+  int64_t max_ticks = 0;
+  dds::NodeOptions node;
+  int32_t coordinator_id = 0;
+  /// A robot not heard from for this long is lost (liveliness usually tells
+  /// after about a second).
+  std::chrono::milliseconds silence{3000};
+  /// The timing model behind the summary's makespan_seconds.
+  robot_agent::ActionTimes times;
+};
+
+/// termes coordinator: plans the input (or checks the given plan), waits
+/// for the world state, and drives coordinator::Build over DDS in lockstep
+/// ticks. Each tick it publishes one assignment per event, then waits for
+/// every matching action result and for the world to settle the tick; an
+/// action counts only when its result arrives. Robots join when their state
+/// first appears, mid-build too. A robot that is lost (liveliness, disposal
+/// or silence) makes it wait for the world to settle, then resume from the
+/// world's heights with the robots left; a restarted coordinator resumes
+/// the same way from the world state, continuing each robot's sequence
+/// numbers. Prints one summary line on stdout when the target stands.
+/// Exit status: 0 built; 2 bad input (or a world of another size); 3
+/// internal error (an illegal plan, a rejected tick, a wrong final
+/// structure); 4 stopped or out of time before the build was done.
+int run_coordinator(const CoordinatorNodeOptions& options);
+
+}  // namespace termes::coordinator_node

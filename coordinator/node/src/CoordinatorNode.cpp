@@ -1,0 +1,539 @@
+#include "termes/coordinator_node/CoordinatorNode.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "termes/coordinator/Build.hpp"
+#include "termes/core/InputError.hpp"
+#include "termes/core/Limits.hpp"
+#include "termes/core/PlanFile.hpp"
+#include "termes/core/StructureFile.hpp"
+#include "termes/dds/Convert.hpp"
+#include "termes/dds/Participant.hpp"
+#include "termes/dds/RobotRoster.hpp"
+#include "termes/planner/Planner.hpp"
+#include "termes/sim/PlanChecker.hpp"
+
+namespace termes::coordinator_node {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace wire = dds::wire;
+constexpr int32_t kOffGrid = coordinator::kNobody;
+
+/// Exit statuses (see run_coordinator).
+constexpr int kExitBuilt = 0;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
+constexpr int kExitUnfinished = 4;
+
+/// A failure that ends the node with an exit status and one stderr line.
+struct Stop {
+  int status;
+  std::string message;
+};
+
+bool is_plan_file(const std::string& path) {
+  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && text[first] == '{';
+}
+
+/// The plan termes sim would run: the given plan file, checked, or the
+/// structure planned with `tree` (rmst by default) and checked.
+Plan load_plan(const CoordinatorNodeOptions& o) {
+  Plan plan;
+  if (is_plan_file(o.input)) {
+    plan = read_plan(o.input);
+    const auto verdict = sim::check_plan(plan);
+    if (!verdict.ok()) throw InputError(o.input, "the plan is illegal: " + verdict.message());
+  } else {
+    const auto kind = planner::parse_tree_kind(o.tree);
+    if (!kind) throw InputError("--tree", fmt::format("unknown tree \"{}\"", o.tree));
+    plan = planner::make_plan(read_structure(o.input), {.tree = *kind});
+    const auto verdict = sim::check_plan(plan);
+    if (!verdict.ok())
+      throw Stop{kExitInternal,
+                 fmt::format("internal error: the {} plan is illegal: {}", o.tree,
+                             verdict.message())};
+  }
+  for (const Action& a : plan.actions)
+    if (a.carry) throw InputError(o.input, "plans with carried blocks (--reuse) are single-robot");
+  return plan;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+/// One assignment waiting for its result.
+struct Outstanding {
+  dds::Assignment assignment;
+  ScheduleEvent event;  ///< with the build's own tick
+  Clock::time_point sent;
+  std::optional<dds::ActionStatus> status;
+};
+
+class CoordinatorNode {
+ public:
+  CoordinatorNode(const CoordinatorNodeOptions& options, Plan plan)
+      : options_(options),
+        target_(plan.target()),
+        plan_start_(plan.start()),
+        plan_operations_(plan.operations()),
+        build_(std::move(plan), {.tasks = options.tasks}),
+        participant_(dds::participant_options(options.node, "termes coordinator")),
+        world_events_(wakeup_),
+        result_events_(wakeup_),
+        state_events_(wakeup_),
+        roster_("coordinator", options.silence),
+        assignments_(participant_.writer<wire::Assignment_>()),
+        progress_(participant_.writer<wire::BuildProgress_>()),
+        worlds_(participant_.reader<wire::WorldState_>(&world_events_)),
+        results_(participant_.reader<wire::ActionResult_>(&result_events_)),
+        states_(participant_.reader<wire::RobotState_>(&state_events_)) {}
+
+  int run() {
+    bound_.emplace(options_.node.max_seconds);
+    start_wall_ = Clock::now();
+    fmt::print(stderr, "termes coordinator: {} operations on a {}x{} workspace, domain {}\n",
+               plan_operations_, target_.rows(), target_.cols(), options_.node.domain);
+    start();
+    give_up_ = build_.now() + max_ticks();
+    while (true) {
+      pump();
+      if (awaiting_) {
+        if (!tick_settled()) continue;
+        finish_tick();
+      }
+      if (!lost_.empty() || needs_resume_) resume_after_loss();
+      admit_joiners();
+      if (build_.finished()) {
+        if (world_done()) return summary();
+        continue;
+      }
+      if (build_.robots_active() == 0) continue;  // wait for robots
+      if (build_.now() > give_up_)
+        throw Stop{kExitInternal,
+                   fmt::format("internal error: the build did not finish within {} ticks",
+                               max_ticks())};
+      step_and_publish();
+    }
+  }
+
+ private:
+  int64_t max_ticks() const {
+    return options_.max_ticks > 0 ? options_.max_ticks
+                                  : 4 * build_.graph().total_plan_ticks + 1000;
+  }
+
+  // ---- input ----
+
+  /// Waits a little for news, then takes everything: world, robots, results.
+  void pump(std::chrono::milliseconds wait = 20ms) {
+    if (dds::stop_requested()) throw Stop{kExitUnfinished, "stopped before the build was done"};
+    if (bound_->expired())
+      throw Stop{kExitUnfinished,
+                 fmt::format("out of time (--max-seconds {}) before the build was done",
+                             options_.node.max_seconds)};
+    wakeup_.wait_for(wait);
+    for (const auto& m : worlds_.take()) {
+      auto d = dds::from_wire(m);
+      if (!d) {
+        refused(d.error());
+        continue;
+      }
+      if (d->world != 0) continue;
+      world_ = std::move(*d);
+    }
+    if (world_ && world_->rejected > rejected_at_start_ && started_)
+      throw Stop{kExitInternal,
+                 fmt::format("internal error: the world rejected a tick ({} rejected; see the "
+                             "world's log): a coordinator bug",
+                             world_->rejected)};
+    const Grid grid = grid_of(target_);
+    for (const auto& c : roster_.update(states_, state_events_, grid)) {
+      if (c.appeared) {
+        const auto* e = roster_.find(c.robot);
+        fmt::print(stderr, "termes coordinator: robot {} is here ({})\n", c.robot,
+                   e->status.on_grid() ? "on the grid" : "in the reservoir");
+        joiners_.insert(c.robot);
+        continue;
+      }
+      joiners_.erase(c.robot);
+      if (!members_.count(c.robot)) continue;
+      const double at = dds::wall_seconds();
+      fmt::print(stderr,
+                 "termes coordinator: robot {} lost ({}) at wall {:.3f}, last heard {:.3f} s "
+                 "before; its work goes to the others\n",
+                 c.robot, c.why, at, c.silent_seconds);
+      lost_.insert(c.robot);
+      detections_.push_back(c.silent_seconds);
+    }
+    for (const auto& m : results_.take()) {
+      const auto r = dds::from_wire(m, grid);
+      if (!r) {
+        refused(r.error());
+        continue;
+      }
+      const auto it = outstanding_.find(r->robot);
+      if (it == outstanding_.end() || it->second.assignment.sequence != r->sequence ||
+          it->second.status)
+        continue;  // a duplicate, or the answer to something long settled
+      it->second.status = r->status;
+      rtt_ms_.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - it->second.sent).count());
+    }
+  }
+
+  // ---- start ----
+
+  void start() {
+    // The world first: it says where the build stands.
+    while (!world_ || world_->pending > 0) pump(50ms);
+    if (grid_of(world_->heights).rows != target_.rows() ||
+        grid_of(world_->heights).cols != target_.cols())
+      throw Stop{kExitBadInput,
+                 fmt::format("the world is {}x{}, but the plan's workspace is {}x{}: another build",
+                             world_->heights.rows(), world_->heights.cols(), target_.rows(),
+                             target_.cols())};
+    rejected_at_start_ = world_->rejected;
+    world_ops_at_start_ = world_->version;
+    bool on_grid = false;
+    for (const auto& r : world_->robots) on_grid |= r.cell != kOffGrid;
+    const bool restarted = world_->tick > 0 || world_->heights != plan_start_ || on_grid;
+    if (restarted) {
+      // Every robot the world has on the grid must speak up (or be dropped
+      // by the world) before the build can plan around it.
+      const auto deadline = Clock::now() + options_.silence + 2s;
+      const auto settle = Clock::now() + 1s;
+      while (Clock::now() < settle || (Clock::now() < deadline && !on_grid_robots_heard())) pump();
+      std::vector<std::pair<int32_t, int32_t>> team;
+      for (const auto& r : world_->robots)
+        if (r.cell != kOffGrid) team.emplace_back(r.robot, r.cell);
+      for (int32_t id : roster_.alive_ids()) {
+        const auto& s = roster_.find(id)->status;
+        if (!s.on_grid() && std::none_of(team.begin(), team.end(),
+                                         [&](const auto& m) { return m.first == id; }))
+          team.emplace_back(id, kOffGrid);
+      }
+      std::sort(team.begin(), team.end());
+      for (const auto& [id, cell] : team) enlist(id, cell);
+      build_.resume(world_->heights, team);
+      fmt::print(stderr,
+                 "termes coordinator: resuming at world tick {} (version {}) with {} robots, {} on "
+                 "the grid\n",
+                 world_->tick, world_->version, team.size(),
+                 std::count_if(team.begin(), team.end(),
+                               [](const auto& m) { return m.second != kOffGrid; }));
+    } else {
+      while (roster_.alive_ids().empty()) pump(50ms);
+      for (int32_t id : roster_.alive_ids()) {
+        if (roster_.find(id)->status.on_grid()) continue;
+        enlist(id, kOffGrid);
+        build_.add_robot(id);
+      }
+    }
+    joiners_.clear();
+    offset_ = world_->tick - build_.now();
+    started_ = true;
+    publish_progress();
+  }
+
+  bool on_grid_robots_heard() const {
+    for (const auto& r : world_->robots)
+      if (r.cell != kOffGrid && !roster_.alive(r.robot)) return false;
+    return true;
+  }
+
+  /// Makes `id` a member of the build at `cell`, continuing its sequence
+  /// numbers from what it and the world report.
+  void enlist(int32_t id, int32_t cell) {
+    members_.insert(id);
+    cell_[id] = cell;
+    uint64_t seq = seq_[id];
+    if (const auto* e = roster_.find(id)) seq = std::max(seq, e->status.sequence);
+    for (const auto& r : world_->robots)
+      if (r.robot == id) seq = std::max(seq, r.sequence);
+    seq_[id] = seq;
+    robots_used_.insert(id);
+  }
+
+  /// Robots that appeared since the last tick join, if they stand in the
+  /// reservoir (one found on the grid mid-build is not trusted: the world
+  /// does not have it there).
+  void admit_joiners() {
+    for (auto it = joiners_.begin(); it != joiners_.end();) {
+      const int32_t id = *it;
+      const auto* e = roster_.find(id);
+      if (!e || !e->alive || members_.count(id)) {
+        it = joiners_.erase(it);
+        continue;
+      }
+      if (e->status.on_grid()) {
+        if (warned_on_grid_.insert(id).second)
+          fmt::print(stderr, "termes coordinator: robot {} reports a cell on the grid; it joins "
+                             "once it is back in the reservoir\n",
+                     id);
+        ++it;
+        continue;
+      }
+      enlist(id, kOffGrid);
+      build_.add_robot(id);
+      fmt::print(stderr, "termes coordinator: robot {} joins at tick {}\n", id,
+                 build_.now() + offset_);
+      it = joiners_.erase(it);
+    }
+  }
+
+  // ---- ticks ----
+
+  void step_and_publish() {
+    const HeightMap before = build_.heights();
+    std::vector<ScheduleEvent> events;
+    while (events.empty() && !build_.finished() && build_.now() <= give_up_)
+      events = build_.step();
+    if (events.empty()) return;
+    const Grid g = grid_of(before);
+    const int64_t build_tick = events.front().tick;
+    const int64_t tick = build_tick + offset_;
+    const auto n = static_cast<int32_t>(events.size());
+    double seconds = 0;
+    for (const ScheduleEvent& e : publication_order(events)) {
+      const uint64_t seq = ++seq_[e.robot];
+      ScheduleEvent global = e;
+      global.tick = tick;
+      const dds::Assignment a = dds::Assignment::of(global, seq, n);
+      const int32_t from = cell_[e.robot];
+      const auto timed = robot_agent::time_action(
+          options_.times, g, pose_[e.robot], e.action, e.cell, e.carry,
+          from >= 0 ? before.data()[from] : 0, e.cell >= 0 ? before.data()[e.cell] : 0);
+      pose_[e.robot] = timed.after;
+      seconds = std::max(seconds, timed.seconds);
+      outstanding_[e.robot] = {a, e, Clock::now(), std::nullopt};
+      if (!assignments_.write(dds::to_wire(a, g)))
+        throw Stop{kExitInternal, fmt::format("Fast DDS refused assignment {} of robot {}", seq,
+                                              e.robot)};
+    }
+    makespan_seconds_ += seconds;
+    awaiting_ = tick;
+    if (first_tick_ < 0) first_tick_ = tick;
+    last_tick_ = tick;
+  }
+
+  /// The events in an order in which every prefix is a legal tick on its
+  /// own: a robot leaving a cell is published before the one that follows
+  /// it in. A coordinator killed halfway through publishing then leaves the
+  /// world a tick it can settle.
+  std::vector<ScheduleEvent> publication_order(const std::vector<ScheduleEvent>& events) const {
+    std::map<int32_t, size_t> leaving;  // cell -> event of the robot standing there
+    for (size_t i = 0; i < events.size(); ++i) {
+      const auto it = cell_.find(events[i].robot);
+      if (it != cell_.end() && it->second != kOffGrid) leaving[it->second] = i;
+    }
+    std::vector<ScheduleEvent> out;
+    std::vector<uint8_t> state(events.size(), 0);  // 0 new, 1 in progress, 2 done
+    const auto visit = [&](auto&& self, size_t i) -> void {
+      if (state[i]) return;
+      state[i] = 1;
+      const ScheduleEvent& e = events[i];
+      if (e.action == RobotAction::Enter || e.action == RobotAction::Move)
+        if (const auto it = leaving.find(e.cell); it != leaving.end() && it->second != i)
+          self(self, it->second);
+      state[i] = 2;
+      out.push_back(e);
+    };
+    for (size_t i = 0; i < events.size(); ++i) visit(visit, i);
+    return out;
+  }
+
+  bool tick_settled() const {
+    if (!world_ || world_->tick <= *awaiting_) return false;
+    for (const auto& [robot, o] : outstanding_)
+      if (!o.status && !lost_.count(robot)) return false;
+    return true;
+  }
+
+  void finish_tick() {
+    for (const auto& [robot, o] : outstanding_) {
+      if (o.status == dds::ActionStatus::Done) {
+        const ScheduleEvent& e = o.event;
+        if (e.action == RobotAction::Enter || e.action == RobotAction::Move) cell_[robot] = e.cell;
+        if (e.action == RobotAction::Exit) cell_[robot] = kOffGrid;
+        if (e.action == RobotAction::Place || e.action == RobotAction::Remove) ++operations_;
+      } else if (o.status == dds::ActionStatus::Failed) {
+        fmt::print(stderr,
+                   "termes coordinator: robot {} failed assignment {} (tick {}); replanning\n",
+                   robot, o.assignment.sequence, o.assignment.tick);
+        needs_resume_ = true;
+      }
+    }
+    outstanding_.clear();
+    awaiting_.reset();
+    publish_progress();
+  }
+
+  /// After a loss or a failure: wait until the world has the lost robots
+  /// off the grid, then resume from its heights with the robots left.
+  void resume_after_loss() {
+    const auto deadline = Clock::now() + options_.silence + 2s;
+    const auto world_has = [&](int32_t id) {
+      for (const auto& r : world_->robots)
+        if (r.robot == id && r.cell != kOffGrid) return true;
+      return false;
+    };
+    while (Clock::now() < deadline &&
+           std::any_of(lost_.begin(), lost_.end(), world_has))
+      pump();
+    std::vector<std::pair<int32_t, int32_t>> team;
+    for (int32_t id : members_) {
+      if (lost_.count(id)) continue;
+      int32_t cell = cell_[id];
+      for (const auto& r : world_->robots)
+        if (r.robot == id && r.cell != cell) {
+          fmt::print(stderr,
+                     "termes coordinator: robot {} is on cell {} by the world's account, {} by "
+                     "mine; the world wins\n",
+                     id, r.cell, cell);
+          cell = cell_[id] = r.cell;
+        }
+      team.emplace_back(id, cell);
+    }
+    for (int32_t id : lost_) {
+      members_.erase(id);
+      cell_.erase(id);
+      pose_.erase(id);
+    }
+    reassigned_ += static_cast<int64_t>(lost_.size());
+    lost_.clear();
+    needs_resume_ = false;
+    build_.resume(world_->heights, team);
+    ops_at_resume_ = operations_;
+    offset_ = world_->tick - build_.now();
+    give_up_ = build_.now() + max_ticks();
+    fmt::print(stderr, "termes coordinator: resumed at tick {} with {} robots ({} resumptions)\n",
+               world_->tick, team.size(), build_.resumptions());
+    publish_progress();
+  }
+
+  bool world_done() const {
+    return world_ && world_->pending == 0 && (last_tick_ < 0 || world_->tick > last_tick_) &&
+           world_->heights == target_;
+  }
+
+  void publish_progress() {
+    dds::BuildProgress p;
+    p.coordinator = options_.coordinator_id;
+    p.operations_done = operations_;
+    // What is done plus what the plan being executed still holds.
+    const int64_t total = build_.resumptions()
+                              ? ops_at_resume_ + build_.current_plan().operations()
+                              : plan_operations_;
+    p.operations_total = std::max(total, operations_);
+    p.tick = std::max<int64_t>(0, build_.now() + offset_);
+    p.robots_active = build_.robots_active();
+    p.reassignments = reassigned_ + build_.stats().reassignments;
+    p.finished = build_.finished();
+    progress_.write(dds::to_wire(p));
+  }
+
+  int summary() {
+    publish_progress();
+    const double wall = std::chrono::duration<double>(Clock::now() - start_wall_).count();
+    const int64_t ticks = last_tick_ < 0 ? 0 : last_tick_ + 1 - first_tick_;
+    fmt::print(
+        "coordinator: makespan_seconds={:.1f} ticks={} operations={} world_operations={} "
+        "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
+        "rejected=0 wall_seconds={:.2f} rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} "
+        "detect_max_s={:.3f}\n",
+        makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
+        plan_operations_, robots_used_.size(), build_.resumptions(),
+        reassigned_ + build_.stats().reassignments, detections_.size(), wall,
+        percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
+        detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()));
+    std::fflush(stdout);
+    return kExitBuilt;
+  }
+
+  void refused(const std::string& why) {
+    if (refused_++ < 20) fmt::print(stderr, "termes coordinator: refused a sample: {}\n", why);
+  }
+
+  CoordinatorNodeOptions options_;
+  HeightMap target_;
+  HeightMap plan_start_;
+  int64_t plan_operations_;
+  coordinator::Build build_;
+  dds::Participant participant_;
+  dds::Wakeup wakeup_;
+  dds::ReaderEvents world_events_;
+  dds::ReaderEvents result_events_;
+  dds::ReaderEvents state_events_;
+  dds::RobotRoster roster_;
+  dds::Writer<wire::Assignment_> assignments_;
+  dds::Writer<wire::BuildProgress_> progress_;
+  dds::Reader<wire::WorldState_> worlds_;
+  dds::Reader<wire::ActionResult_> results_;
+  dds::Reader<wire::RobotState_> states_;
+
+  std::optional<dds::RunBound> bound_;
+  Clock::time_point start_wall_;
+  std::optional<dds::WorldSnapshot> world_;
+  bool started_ = false;
+  uint64_t rejected_at_start_ = 0;
+  uint64_t world_ops_at_start_ = 0;
+  int64_t offset_ = 0;  ///< world tick = build tick + offset_
+  int64_t give_up_ = 0;
+  std::optional<int64_t> awaiting_;  ///< the world tick published and not settled yet
+  std::map<int32_t, Outstanding> outstanding_;
+  std::set<int32_t> members_;  ///< robots in the build
+  std::set<int32_t> joiners_;  ///< robots that appeared and may join
+  std::set<int32_t> lost_;     ///< members lost since the last resumption
+  std::set<int32_t> warned_on_grid_;
+  std::set<int32_t> robots_used_;
+  bool needs_resume_ = false;
+  std::map<int32_t, int32_t> cell_;   ///< per member: its cell as results report it
+  std::map<int32_t, uint64_t> seq_;   ///< per robot: last sequence number used
+  std::map<int32_t, robot_agent::Pose> pose_;
+  int64_t operations_ = 0;
+  int64_t ops_at_resume_ = 0;
+  int64_t reassigned_ = 0;
+  int64_t first_tick_ = -1, last_tick_ = -1;
+  double makespan_seconds_ = 0;
+  std::vector<double> rtt_ms_;
+  std::vector<double> detections_;
+  uint64_t refused_ = 0;
+};
+
+}  // namespace
+
+int run_coordinator(const CoordinatorNodeOptions& options) {
+  dds::install_stop_handlers();
+  dds::route_fastdds_log_to_stderr();
+  try {
+    Plan plan = load_plan(options);
+    CoordinatorNode node(options, std::move(plan));
+    return node.run();
+  } catch (const Stop& s) {
+    fmt::print(stderr, "termes coordinator: {}\n", s.message);
+    return s.status;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "termes coordinator: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const dds::DdsError& e) {
+    fmt::print(stderr, "termes coordinator: {}\n", e.what());
+    return kExitInternal;
+  }
+}
+
+}  // namespace termes::coordinator_node

@@ -1,0 +1,333 @@
+#include "termes/robot_agent/Agent.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "termes/core/Limits.hpp"
+#include "termes/dds/Convert.hpp"
+#include "termes/dds/Participant.hpp"
+#include "termes/robot_agent/SimulatedDriver.hpp"
+
+namespace termes::robot_agent {
+namespace {
+
+using namespace std::chrono_literals;
+namespace wire = dds::wire;
+
+/// Results a robot keeps to answer re-deliveries of old assignments.
+constexpr size_t kRecentResults = 16;
+/// How long a robot waits for the world's heights of its tick before it
+/// acts on the latest it has.
+constexpr auto kWorldWait = 2s;
+
+/// The latest world state, shared by the robots' threads.
+struct SharedWorld {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::optional<dds::WorldSnapshot> latest;
+};
+
+/// One robot of the agent: its driver, its mailbox and what it reports.
+struct Robot {
+  int32_t id = 0;
+  std::unique_ptr<RobotDriver> driver;
+  std::thread thread;
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::optional<dds::Assignment> next;  ///< the assignment to execute next
+  uint64_t executing = 0;               ///< sequence being executed; 0 = none
+  dds::RobotStatus status;
+  std::map<uint64_t, dds::ActionResult> recent;
+};
+
+class AgentNode {
+ public:
+  AgentNode(const AgentOptions& options, const DriverFactory& drivers)
+      : options_(options),
+        participant_(dds::participant_options(
+            options.node, fmt::format("termes agent {}..{}", options.first_id,
+                                      options.first_id + options.count - 1))),
+        assignment_events_(wakeup_),
+        world_events_(wakeup_),
+        states_(participant_.writer<wire::RobotState_>()),
+        results_(participant_.writer<wire::ActionResult_>()),
+        assignments_(participant_.reader<wire::Assignment_>(&assignment_events_)),
+        worlds_(participant_.reader<wire::WorldState_>(&world_events_)) {
+    robots_.reserve(static_cast<size_t>(options.count));
+    for (int32_t k = 0; k < options.count; ++k) {
+      auto r = std::make_unique<Robot>();
+      r->id = options.first_id + k;
+      r->status.robot = r->id;
+      r->driver = drivers(r->id);
+      if (!r->driver) throw dds::DdsError(fmt::format("no driver for robot {}", r->id));
+      robots_.push_back(std::move(r));
+    }
+  }
+
+  ~AgentNode() { stop_threads(); }
+
+  int run() {
+    const dds::RunBound bound(options_.node.max_seconds);
+    for (auto& r : robots_) r->thread = std::thread([this, robot = r.get()] { work(*robot); });
+    fmt::print(stderr, "termes agent: robots {}..{} up on domain {} ({})\n", options_.first_id,
+               options_.first_id + options_.count - 1, options_.node.domain,
+               robots_.front()->driver->describe());
+    publish_states();  // the announcement
+    auto last_state = std::chrono::steady_clock::now();
+    while (!dds::stop_requested() && !bound.expired()) {
+      wakeup_.wait_for(std::min<std::chrono::milliseconds>(options_.state_period, 50ms));
+      take_worlds();
+      take_assignments();
+      if (std::chrono::steady_clock::now() - last_state >= options_.state_period) {
+        publish_states();
+        last_state = std::chrono::steady_clock::now();
+      }
+    }
+    stop_threads();
+    // Leave visibly: every reader sees the robots' instances disposed now,
+    // instead of waiting for the liveliness lease.
+    for (auto& r : robots_) states_.dispose(dds::to_wire(r->status, grid()));
+    return 0;
+  }
+
+ private:
+  Grid grid() {
+    std::lock_guard<std::mutex> lock(world_.mutex);
+    return world_.latest ? grid_of(world_.latest->heights) : Grid{1, 1};
+  }
+
+  Robot* robot(int32_t id) {
+    const int64_t k = int64_t{id} - options_.first_id;
+    return k >= 0 && k < options_.count ? robots_[static_cast<size_t>(k)].get() : nullptr;
+  }
+
+  void take_worlds() {
+    for (const auto& m : worlds_.take()) {
+      auto d = dds::from_wire(m);
+      if (!d) {
+        refused(d.error());
+        continue;
+      }
+      std::lock_guard<std::mutex> lock(world_.mutex);
+      world_.latest = *d;  // one writer, in order: the newest is the truth
+      world_.changed.notify_all();
+    }
+  }
+
+  void take_assignments() {
+    for (auto& m : assignments_.take()) raw_.push_back(std::move(m));
+    if (raw_.empty()) return;
+    std::optional<Grid> g;
+    {
+      std::lock_guard<std::mutex> lock(world_.mutex);
+      if (world_.latest) g = grid_of(world_.latest->heights);
+    }
+    if (!g) {
+      // No world yet, so no grid to decode cells with; keep the newest
+      // assignment per robot until there is one.
+      if (raw_.size() > static_cast<size_t>(4 * options_.count)) raw_.erase(raw_.begin());
+      return;
+    }
+    for (const auto& m : std::exchange(raw_, {})) {
+      Robot* r = robot(m.robot_id());
+      if (!r) continue;  // another agent's robot
+      const auto a = dds::from_wire(m, *g);
+      if (!a) {
+        refused(a.error());
+        continue;
+      }
+      dispatch(*r, *a);
+    }
+  }
+
+  void dispatch(Robot& r, const dds::Assignment& a) {
+    std::optional<dds::ActionResult> resend;
+    {
+      std::lock_guard<std::mutex> lock(r.mutex);
+      if (a.sequence <= r.status.sequence) {
+        // Done already: a re-delivery (a restarted coordinator, a link
+        // that came back). Never act twice; say again how it ended.
+        if (const auto it = r.recent.find(a.sequence); it != r.recent.end()) resend = it->second;
+      } else if (a.sequence != r.executing && (!r.next || r.next->sequence < a.sequence)) {
+        r.next = a;
+        r.wake.notify_one();
+      }
+    }
+    if (resend) results_.write(dds::to_wire(*resend, grid()));
+  }
+
+  void work(Robot& r) {
+    while (!stop_) {
+      dds::Assignment a;
+      dds::RobotStatus before;
+      {
+        std::unique_lock<std::mutex> lock(r.mutex);
+        r.wake.wait_for(lock, 100ms, [&] { return r.next.has_value() || stop_.load(); });
+        if (stop_) return;
+        if (!r.next) continue;
+        a = *r.next;
+        r.next.reset();
+        r.executing = a.sequence;
+        before = r.status;
+      }
+      DriverCommand c;
+      c.robot = r.id;
+      c.sequence = a.sequence;
+      c.tick = a.tick;
+      c.action = a.action;
+      c.cell = a.cell;
+      c.carry = a.carry;
+      c.from_cell = before.cell;
+      {
+        // The heights at the start of the tick: the world publishes them
+        // when it settles the tick before; wait a little for them.
+        std::unique_lock<std::mutex> lock(world_.mutex);
+        world_.changed.wait_for(lock, kWorldWait, [&] {
+          return stop_ || (world_.latest && world_.latest->tick >= a.tick);
+        });
+        if (stop_) return;
+        if (!world_.latest) {  // no world yet: try again later
+          std::lock_guard<std::mutex> robot_lock(r.mutex);
+          r.executing = 0;
+          if (!r.next) r.next = a;
+          continue;
+        }
+        const HeightMap& h = world_.latest->heights;
+        c.grid = grid_of(h);
+        c.heights_known = world_.latest->tick >= a.tick;
+        c.from_height = before.cell >= 0 ? h.data()[before.cell] : 0;
+        c.to_height = a.cell >= 0 ? h.data()[a.cell] : 0;
+      }
+      const DriverOutcome outcome =
+          a.action ? r.driver->execute(c, stop_) : DriverOutcome::Done;
+      if (stop_) return;  // interrupted: report nothing, a restarted agent starts afresh
+      dds::ActionResult result;
+      result.robot = r.id;
+      result.sequence = a.sequence;
+      result.status =
+          outcome == DriverOutcome::Done ? dds::ActionStatus::Done : dds::ActionStatus::Failed;
+      result.action = a.action;
+      result.cell = a.cell;
+      dds::RobotStatus after;
+      {
+        std::lock_guard<std::mutex> lock(r.mutex);
+        dds::RobotStatus& s = r.status;
+        if (outcome == DriverOutcome::Done && a.action) {
+          switch (*a.action) {
+            case RobotAction::Enter:
+              s.cell = a.cell;
+              s.height = c.to_height;
+              s.carrying = a.carry;
+              break;
+            case RobotAction::Move:
+              s.cell = a.cell;
+              s.height = c.to_height;
+              break;
+            case RobotAction::Exit:
+              s.cell = -1;
+              s.height = 0;
+              s.carrying = false;
+              break;
+            case RobotAction::Place:
+              if (s.on_grid()) s.carrying = false;
+              break;
+            case RobotAction::Remove:
+              if (s.on_grid()) s.carrying = true;
+              break;
+          }
+        }
+        s.sequence = a.sequence;
+        r.executing = 0;
+        r.recent[a.sequence] = result;
+        while (r.recent.size() > kRecentResults) r.recent.erase(r.recent.begin());
+        after = s;
+      }
+      after.stamp_ns = dds::wall_ns();
+      const Grid g = c.grid;
+      results_.write(dds::to_wire(result, g));
+      states_.write(dds::to_wire(after, g));
+    }
+  }
+
+  void publish_states() {
+    const Grid g = grid();
+    for (auto& r : robots_) {
+      dds::RobotStatus s;
+      {
+        std::lock_guard<std::mutex> lock(r->mutex);
+        s = r->status;
+      }
+      s.stamp_ns = dds::wall_ns();
+      states_.write(dds::to_wire(s, g));
+    }
+  }
+
+  void stop_threads() {
+    stop_ = true;
+    world_.changed.notify_all();
+    for (auto& r : robots_) {
+      r->wake.notify_all();
+      if (r->thread.joinable()) r->thread.join();
+    }
+  }
+
+  void refused(const std::string& why) {
+    if (refused_++ < 20) fmt::print(stderr, "termes agent: refused a sample: {}\n", why);
+  }
+
+  AgentOptions options_;
+  dds::Participant participant_;
+  dds::Wakeup wakeup_;
+  dds::ReaderEvents assignment_events_;
+  dds::ReaderEvents world_events_;
+  dds::Writer<wire::RobotState_> states_;
+  dds::Writer<wire::ActionResult_> results_;
+  dds::Reader<wire::Assignment_> assignments_;
+  dds::Reader<wire::WorldState_> worlds_;
+  SharedWorld world_;
+  std::vector<std::unique_ptr<Robot>> robots_;
+  std::vector<wire::Assignment_> raw_;
+  std::atomic<bool> stop_{false};
+  uint64_t refused_ = 0;
+};
+
+}  // namespace
+
+DriverFactory simulated_drivers(const AgentOptions& options) {
+  return [times = options.times, scale = options.time_scale](int32_t) {
+    return std::make_unique<SimulatedDriver>(times, scale);
+  };
+}
+
+int run_agent(const AgentOptions& options, const DriverFactory& drivers) {
+  if (options.count < 1 || options.first_id < 0 ||
+      int64_t{options.first_id} + options.count > limits::kMaxRobots) {
+    fmt::print(stderr, "termes agent: robots {}..{} are outside [0, {})\n", options.first_id,
+               int64_t{options.first_id} + options.count - 1, limits::kMaxRobots);
+    return 2;
+  }
+  if (!(options.time_scale >= 0)) {
+    fmt::print(stderr, "termes agent: --time-scale must be at least 0\n");
+    return 2;
+  }
+  dds::install_stop_handlers();
+  dds::route_fastdds_log_to_stderr();
+  try {
+    AgentNode node(options, drivers);
+    return node.run();
+  } catch (const dds::DdsError& e) {
+    fmt::print(stderr, "termes agent: {}\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace termes::robot_agent

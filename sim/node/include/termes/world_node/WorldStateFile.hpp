@@ -1,0 +1,34 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "termes/core/HeightMap.hpp"
+#include "termes/dds/Messages.hpp"
+
+namespace termes::world_node {
+
+/// Format tag of the world node's durable state.
+inline constexpr const char* kWorldStateFormat = "termes-world/1";
+
+/// What termes world keeps on disk so that it can restart where it stood:
+///   {"format":"termes-world/1","heights":[[...],...],"tick":T,"version":V,
+///    "rejected":N,"robots":[[id,row,col,carrying01,sequence],...]}
+/// (row = col = -1 off-grid).
+struct WorldStateFile {
+  HeightMap heights;
+  int64_t tick = 0;
+  uint64_t version = 0;
+  uint64_t rejected = 0;
+  std::vector<dds::WorldRobot> robots;
+};
+
+/// Writes `state` to `path` durably: to a temporary file next to it,
+/// flushed to the disk, then renamed over `path`, so a crash leaves the old
+/// state or the new, never half of one. Throws InputError if it cannot.
+void save_world_state(const WorldStateFile& state, const std::string& path);
+/// Reads what save_world_state wrote; throws InputError naming the line,
+/// column and field of anything malformed.
+WorldStateFile load_world_state(const std::string& path);
+
+}  // namespace termes::world_node

@@ -1,0 +1,357 @@
+#include "termes/world_node/WorldNode.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "termes/core/InputError.hpp"
+#include "termes/core/Limits.hpp"
+#include "termes/core/PlanFile.hpp"
+#include "termes/core/StructureFile.hpp"
+#include "termes/dds/Convert.hpp"
+#include "termes/dds/Participant.hpp"
+#include "termes/dds/RobotRoster.hpp"
+#include "termes/planner/Workspace.hpp"
+#include "termes/sim/WorldModel.hpp"
+#include "termes/world_node/WorldStateFile.hpp"
+
+namespace termes::world_node {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace wire = dds::wire;
+
+bool is_plan_file(const std::string& path) {
+  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && text[first] == '{';
+}
+
+/// The assignments of one tick the world has seen, and how many it expects.
+struct PendingTick {
+  int64_t tick = 0;
+  int32_t expected = 0;
+  std::map<int32_t, dds::Assignment> assigned;  // by robot
+  dds::WriterKey writer{};
+  Clock::time_point first_seen, last_seen;
+  bool orphaned = false;  // its coordinator is gone
+};
+
+class WorldNode {
+ public:
+  WorldNode(const WorldOptions& options, WorldStart start)
+      : options_(options),
+        target_(std::move(start.target)),
+        model_(start.start),
+        participant_(dds::participant_options(options.node, "termes world")),
+        assignment_events_(wakeup_),
+        result_events_(wakeup_),
+        state_events_(wakeup_),
+        roster_("world", options.silence),
+        worlds_(participant_.writer<wire::WorldState_>()),
+        assignments_(participant_.reader<wire::Assignment_>(&assignment_events_)),
+        results_(participant_.reader<wire::ActionResult_>(&result_events_)),
+        states_(participant_.reader<wire::RobotState_>(&state_events_)) {}
+
+  /// Starts from the saved state instead of the input's start heights.
+  void restore(const WorldStateFile& saved) {
+    if (grid_of(saved.heights).rows != model_.grid().rows ||
+        grid_of(saved.heights).cols != model_.grid().cols)
+      throw InputError(options_.state_file,
+                       fmt::format("a {}x{} world; the input's workspace is {}x{}",
+                                   saved.heights.rows(), saved.heights.cols(),
+                                   model_.grid().rows, model_.grid().cols));
+    model_ = sim::WorldModel(saved.heights);
+    tick_ = saved.tick;
+    version_ = saved.version;
+    rejected_ = saved.rejected;
+    for (const dds::WorldRobot& r : saved.robots) {
+      if (r.cell >= 0 && !model_.place_robot(r.robot, r.cell, r.carrying))
+        throw InputError(options_.state_file,
+                         fmt::format("robot {} cannot stand where it is saved", r.robot));
+      settled_[r.robot] = r.sequence;
+    }
+    fmt::print(stderr, "termes world: resumed from {} at tick {}, version {}\n",
+               options_.state_file, tick_, version_);
+  }
+
+  int run() {
+    const dds::RunBound bound(options_.node.max_seconds);
+    publish();
+    fmt::print(stderr, "termes world: {}x{} world up on domain {}, tick {}\n", model_.grid().rows,
+               model_.grid().cols, options_.node.domain, tick_);
+    while (!dds::stop_requested() && !bound.expired()) {
+      wakeup_.wait_for(50ms);
+      bool changed = track_robots();
+      changed |= take_assignments();
+      take_results();
+      for (const auto& w : assignment_events_.take_unmatched())
+        for (auto& [t, p] : pending_)
+          if (p.writer == w && !p.orphaned) {
+            p.orphaned = true;
+            if (static_cast<int32_t>(p.assigned.size()) < p.expected)
+              fmt::print(stderr,
+                         "termes world: the coordinator of tick {} is gone after {} of its {} "
+                         "assignments; settling those\n",
+                         t, p.assigned.size(), p.expected);
+          }
+      while (settle_one()) changed = true;
+      if (changed) publish();
+    }
+    const bool reached = model_.heights() == target_;
+    fmt::print("world: tick={} version={} operations={} rejected={} robots_on_grid={} target={}\n",
+               tick_, version_, model_.operations(), rejected_, model_.robots_on_grid().size(),
+               reached ? "reached" : "not-reached");
+    std::fflush(stdout);
+    return 0;
+  }
+
+ private:
+  /// Robots that appeared or vanished; a vanished robot not acting in a
+  /// pending tick leaves the grid now, one that is leaves when it settles.
+  bool track_robots() {
+    bool changed = false;
+    for (const auto& c : roster_.update(states_, state_events_, model_.grid())) {
+      if (c.appeared) continue;
+      fmt::print(stderr, "termes world: robot {} vanished ({}; last heard {:.3f} s before)\n",
+                 c.robot, c.why, c.silent_seconds);
+      if (!acting(c.robot)) changed |= drop(c.robot);
+    }
+    return changed;
+  }
+
+  bool acting(int32_t robot) const {
+    for (const auto& [t, p] : pending_)
+      if (p.assigned.count(robot)) return true;
+    return false;
+  }
+
+  /// Takes a vanished robot off the grid; its block, if any, is lost.
+  bool drop(int32_t robot) {
+    const int32_t cell = model_.cell_of(robot);
+    settled_.erase(robot);
+    if (cell == sim::WorldModel::kOffGrid) return false;
+    const Grid& g = model_.grid();
+    fmt::print(stderr, "termes world: robot {} removed from ({}, {}){}\n", robot, g.row(cell),
+               g.col(cell), model_.carrying(robot) ? " with the block it carried" : "");
+    model_.remove_robot(robot);
+    return true;
+  }
+
+  bool vanished(int32_t robot, const PendingTick& p, Clock::time_point now) const {
+    if (roster_.alive(robot)) return false;
+    // Known and lost, or never heard of at all for a whole silence period.
+    return roster_.find(robot) != nullptr || now - p.first_seen > options_.silence;
+  }
+
+  bool take_assignments() {
+    bool changed = false;
+    const auto now = Clock::now();
+    for (const auto& t : assignments_.take_with_info()) {
+      if (!t.valid()) continue;
+      const auto a = dds::from_wire(t.sample, model_.grid());
+      if (!a) {
+        refused(a.error());
+        continue;
+      }
+      if (a->tick < tick_) continue;  // settled already: a re-delivery
+      if (const auto it = settled_.find(a->robot); it != settled_.end() && a->sequence <= it->second)
+        continue;
+      PendingTick& p = pending_[a->tick];
+      if (p.assigned.empty()) {
+        p.tick = a->tick;
+        p.first_seen = now;
+        if (a->tick == tick_) changed = true;  // pending becomes non-zero
+      }
+      p.expected = std::max(p.expected, a->tick_robots);
+      p.writer = dds::writer_key(t.info.publication_handle);
+      p.last_seen = now;
+      auto [it, fresh] = p.assigned.try_emplace(a->robot, *a);
+      if (!fresh && it->second.sequence != a->sequence) {
+        fmt::print(stderr,
+                   "termes world: robot {} has assignments {} and {} for tick {}; keeping the "
+                   "later\n",
+                   a->robot, it->second.sequence, a->sequence, a->tick);
+        if (a->sequence > it->second.sequence) it->second = *a;
+      }
+    }
+    // A later tick's assignments while an earlier one is short: the earlier
+    // one's coordinator died while publishing it.
+    if (pending_.size() > 1) {
+      for (auto& [t, p] : pending_)
+        if (t != pending_.rbegin()->first) p.orphaned = true;
+    }
+    return changed;
+  }
+
+  void take_results() {
+    for (const auto& m : results_.take()) {
+      const auto r = dds::from_wire(m, model_.grid());
+      if (!r) {
+        refused(r.error());
+        continue;
+      }
+      if (const auto it = settled_.find(r->robot); it != settled_.end() && r->sequence <= it->second)
+        continue;  // a duplicate of a settled result
+      results_seen_[{r->robot, r->sequence}] = *r;  // a duplicate overwrites itself
+    }
+  }
+
+  /// Settles the earliest pending tick if everything it waits for is in.
+  bool settle_one() {
+    if (pending_.empty()) return false;
+    PendingTick& p = pending_.begin()->second;
+    const auto now = Clock::now();
+    const bool complete = static_cast<int32_t>(p.assigned.size()) >= p.expected || p.orphaned ||
+                          now - p.last_seen > options_.orphan_timeout;
+    if (!complete) return false;
+    for (const auto& [robot, a] : p.assigned)
+      if (!results_seen_.count({robot, a.sequence}) && !vanished(robot, p, now)) return false;
+
+    const int64_t t = p.tick;
+    std::vector<ScheduleEvent> events;
+    std::vector<int32_t> gone;
+    for (const auto& [robot, a] : p.assigned) {
+      const auto it = results_seen_.find({robot, a.sequence});
+      if (it == results_seen_.end()) {
+        fmt::print(stderr, "termes world: tick {}: robot {} vanished before it reported; its "
+                           "action is not applied\n",
+                   t, robot);
+      } else if (it->second.status == dds::ActionStatus::Failed) {
+        fmt::print(stderr, "termes world: tick {}: robot {} failed assignment {}; nothing applied "
+                           "for it\n",
+                   t, robot, a.sequence);
+      } else if (a.action) {
+        events.push_back({t, robot, *a.action, a.cell, a.carry});
+      }
+      // Gone: it never answered, or it answered and then its state was lost.
+      if (it == results_seen_.end() || (roster_.find(robot) && !roster_.alive(robot)))
+        gone.push_back(robot);
+    }
+    if (const auto v = model_.apply_tick(t, events)) {
+      ++rejected_;
+      fmt::print(stderr,
+                 "termes world: REJECTED tick {} robot {}: {}: {} (nothing of tick {} applied; "
+                 "{} rejected so far)\n",
+                 t, v->robot, sim::rule_name(v->rule), v->detail, t, rejected_);
+    } else {
+      for (const ScheduleEvent& e : events) {
+        if (e.action != RobotAction::Place && e.action != RobotAction::Remove) continue;
+        ++version_;
+        last_change_ =
+            dds::WorldChange{e.robot, e.cell, e.action == RobotAction::Place ? 1 : -1};
+      }
+    }
+    for (const auto& [robot, a] : p.assigned) {
+      settled_[robot] = std::max(settled_[robot], a.sequence);
+      for (auto it = results_seen_.lower_bound({robot, 0});
+           it != results_seen_.end() && it->first.first == robot && it->first.second <= a.sequence;)
+        it = results_seen_.erase(it);
+    }
+    for (int32_t robot : gone) drop(robot);
+    pending_.erase(pending_.begin());
+    tick_ = t + 1;
+    return true;
+  }
+
+  dds::WorldSnapshot snapshot() const {
+    dds::WorldSnapshot w;
+    w.world = options_.world_id;
+    w.version = version_;
+    w.heights = model_.heights();
+    if (version_ > 0) w.last_change = last_change_;
+    w.tick = tick_;
+    w.rejected = rejected_;
+    const auto p = pending_.find(tick_);
+    w.pending = p == pending_.end() ? 0 : static_cast<int32_t>(p->second.assigned.size());
+    std::set<int32_t> ids;
+    for (const auto& [robot, seq] : settled_) ids.insert(robot);
+    for (const auto& [robot, cell] : model_.robots_on_grid()) ids.insert(robot);
+    for (int32_t robot : ids) {
+      const auto s = settled_.find(robot);
+      w.robots.push_back({robot, model_.cell_of(robot), model_.carrying(robot),
+                          s == settled_.end() ? 0 : s->second});
+    }
+    return w;
+  }
+
+  void publish() {
+    const dds::WorldSnapshot w = snapshot();
+    if (!options_.state_file.empty()) {
+      try {
+        save_world_state({w.heights, w.tick, w.version, w.rejected, w.robots},
+                         options_.state_file);
+      } catch (const InputError& e) {
+        fmt::print(stderr, "termes world: cannot save the state: {}\n", e.what());
+      }
+    }
+    if (!worlds_.write(dds::to_wire(w)))
+      fmt::print(stderr, "termes world: Fast DDS refused the world state of tick {}\n", tick_);
+  }
+
+  void refused(const std::string& why) {
+    if (refused_++ < 20) fmt::print(stderr, "termes world: refused a sample: {}\n", why);
+  }
+
+  WorldOptions options_;
+  HeightMap target_;
+  sim::WorldModel model_;
+  int64_t tick_ = 0;
+  uint64_t version_ = 0;
+  uint64_t rejected_ = 0;
+  std::optional<dds::WorldChange> last_change_;
+  std::map<int32_t, uint64_t> settled_;  // robot -> last settled sequence
+  std::map<int64_t, PendingTick> pending_;
+  std::map<std::pair<int32_t, uint64_t>, dds::ActionResult> results_seen_;
+  dds::Participant participant_;
+  dds::Wakeup wakeup_;
+  dds::ReaderEvents assignment_events_;
+  dds::ReaderEvents result_events_;
+  dds::ReaderEvents state_events_;
+  dds::RobotRoster roster_;
+  dds::Writer<wire::WorldState_> worlds_;
+  dds::Reader<wire::Assignment_> assignments_;
+  dds::Reader<wire::ActionResult_> results_;
+  dds::Reader<wire::RobotState_> states_;
+  uint64_t refused_ = 0;
+};
+
+}  // namespace
+
+WorldStart world_start(const std::string& input) {
+  if (is_plan_file(input)) {
+    const Plan plan = read_plan(input);
+    return {plan.start(), plan.target()};
+  }
+  const planner::Workspace ws = planner::compute_workspace(read_structure(input));
+  return {HeightMap::Zero(ws.target.rows(), ws.target.cols()), ws.target};
+}
+
+int run_world(const WorldOptions& options) {
+  dds::install_stop_handlers();
+  dds::route_fastdds_log_to_stderr();
+  try {
+    WorldStart start = world_start(options.input);
+    std::optional<WorldStateFile> saved;
+    if (!options.state_file.empty() && std::filesystem::exists(options.state_file))
+      saved = load_world_state(options.state_file);
+    WorldNode node(options, std::move(start));
+    if (saved) node.restore(*saved);
+    return node.run();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "termes world: error: {}\n", e.what());
+    return 2;
+  } catch (const dds::DdsError& e) {
+    fmt::print(stderr, "termes world: {}\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace termes::world_node
