@@ -1,0 +1,30 @@
+# termes_render: pictures of structures, plans and schedules (SVG, and PNG
+# through librsvg and cairo), and the self-contained HTML replay of a
+# schedule. Plain functions over the core types; the command line only calls
+# run_render() and run_replay().
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TERMES_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0>=2.52 cairo)
+
+# The replay page is edited as a real HTML file and compiled in as bytes.
+set(TERMES_REPLAY_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/src/replay.html)
+set(TERMES_REPLAY_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/ReplayPage.hpp)
+add_custom_command(
+  OUTPUT ${TERMES_REPLAY_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${TERMES_REPLAY_PAGE} -DOUTPUT=${TERMES_REPLAY_HEADER}
+          -DNAME=kReplayPage -P ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
+  DEPENDS ${TERMES_REPLAY_PAGE} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
+  COMMENT "Embedding the replay page"
+  VERBATIM)
+
+add_library(termes_render
+  src/Commands.cpp
+  src/Png.cpp
+  src/Replay.cpp
+  src/Scene.cpp
+  src/Svg.cpp
+  ${TERMES_REPLAY_HEADER})
+add_library(termes::render ALIAS termes_render)
+target_include_directories(termes_render PUBLIC include
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(termes_render PUBLIC termes::core
+  PRIVATE PkgConfig::TERMES_RSVG fmt::fmt termes_warnings)

@@ -1,0 +1,57 @@
+#include "termes/render/Replay.hpp"
+
+#include <fmt/format.h>
+
+#include "ReplayPage.hpp"
+#include "termes/core/InputError.hpp"
+#include "termes/core/ScheduleFile.hpp"
+
+namespace termes::render {
+
+namespace {
+
+std::string html_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+// Replaces every `marker` in `page` with `value`.
+void fill_in(std::string& page, std::string_view marker, std::string_view value) {
+  for (size_t at = page.find(marker); at != std::string::npos;
+       at = page.find(marker, at + value.size()))
+    page.replace(at, marker.size(), value);
+}
+
+}  // namespace
+
+std::string replay_html(const Schedule& schedule, std::string_view title) {
+  const std::string name(title);
+  if (static_cast<int64_t>(schedule.events.size()) > kMaxReplayEvents)
+    throw InputError(name, fmt::format("{} events is too many to replay in a page (limit {})",
+                                       schedule.events.size(), kMaxReplayEvents));
+  if (int64_t{schedule.workspace.cells()} > kMaxReplayCells)
+    throw InputError(
+        name, fmt::format("{}x{} cells is too large to replay in a page (limit {})",
+                          schedule.workspace.rows, schedule.workspace.cols, kMaxReplayCells));
+  std::string page(kReplayPage, kReplayPage_size);
+  fill_in(page, "@TITLE@", html_escape(title));
+  // The JSON holds numbers and action names only, so it cannot close the
+  // script element; escaping '<' keeps that true whatever it holds.
+  std::string json = format_schedule(schedule);
+  fill_in(json, "<", "\\u003c");
+  fill_in(page, "@SCHEDULE_JSON@", json);
+  return page;
+}
+
+}  // namespace termes::render
