@@ -240,6 +240,7 @@ wire::WorldState_ to_wire(const WorldSnapshot& w) {
     m.robot_carrying().push_back(r.carrying);
     m.robot_sequences().push_back(r.sequence);
   }
+  m.changes(w.changes);
   return m;
 }
 
@@ -344,6 +345,12 @@ Decoded<WorldSnapshot> from_wire(const wire::WorldState_& m) {
     r.sequence = m.robot_sequences()[i];
     w.robots.push_back(r);
   }
+  if (!m.changes().empty() && static_cast<int64_t>(m.changes().size()) != cells) {
+    return refuse<WorldSnapshot>(type, fmt::format("{} change counts for a {}x{} workspace; "
+                                                   "expected {} or none",
+                                                   m.changes().size(), m.rows(), m.cols(), cells));
+  }
+  w.changes = m.changes();
   w.heights.resize(m.rows(), m.cols());
   std::copy(m.heights().begin(), m.heights().end(), w.heights.data());
   return w;

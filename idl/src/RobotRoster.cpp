@@ -6,13 +6,20 @@
 
 namespace termes::dds {
 
-RobotRoster::RobotRoster(std::string node, std::chrono::milliseconds silence)
-    : node_(std::move(node)), silence_(silence) {}
+RobotRoster::RobotRoster(std::string node, std::chrono::milliseconds silence,
+                         std::chrono::milliseconds confirm)
+    : node_(std::move(node)), silence_(silence), confirm_(confirm) {}
+
+void RobotRoster::suspect(int32_t robot, const char* why) {
+  auto it = robots_.find(robot);
+  if (it != robots_.end() && it->second.alive && !it->second.suspected) it->second.suspected = why;
+}
 
 void RobotRoster::lose(int32_t robot, const char* why, std::vector<Change>& out) {
   auto it = robots_.find(robot);
   if (it == robots_.end() || !it->second.alive) return;
   it->second.alive = false;
+  it->second.suspected = nullptr;
   const double silent =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.last_heard)
           .count();
@@ -29,9 +36,9 @@ std::vector<RobotRoster::Change> RobotRoster::update(Reader<wire::RobotState_>& 
       const auto it = instances_.find(instance);
       if (it == instances_.end()) continue;
       if (t.info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE)
-        lose(it->second, "disposed", out);
+        suspect(it->second, "disposed");
       else if (t.info.instance_state == fdds::NOT_ALIVE_NO_WRITERS_INSTANCE_STATE)
-        lose(it->second, "no writers", out);
+        suspect(it->second, "no writers");
       continue;
     }
     const auto d = from_wire(t.sample, grid);
@@ -46,6 +53,7 @@ std::vector<RobotRoster::Change> RobotRoster::update(Reader<wire::RobotState_>& 
     e.writer = writer_key(t.info.publication_handle);
     e.last_heard = now;
     e.last_heard_wall_ns = wall_ns();
+    e.suspected = nullptr;  // it speaks, so it lives
     if (!e.alive) {
       e.alive = true;
       out.push_back({d->robot, true, "", 0});
@@ -54,10 +62,15 @@ std::vector<RobotRoster::Change> RobotRoster::update(Reader<wire::RobotState_>& 
   for (const auto& l : events.take_liveliness()) {
     if (l.alive) continue;  // a robot comes back with its next sample
     for (auto& [robot, e] : robots_)
-      if (e.alive && e.writer == l.writer) lose(robot, "liveliness", out);
+      if (e.alive && e.writer == l.writer) suspect(robot, "liveliness");
   }
-  for (auto& [robot, e] : robots_)
-    if (e.alive && now - e.last_heard > silence_) lose(robot, "silent", out);
+  for (auto& [robot, e] : robots_) {
+    if (!e.alive) continue;
+    if (e.suspected && now - e.last_heard > confirm_)
+      lose(robot, e.suspected, out);
+    else if (now - e.last_heard > silence_)
+      lose(robot, "silent", out);
+  }
   return out;
 }
 

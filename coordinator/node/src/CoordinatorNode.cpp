@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <vector>
@@ -91,7 +92,7 @@ class CoordinatorNode {
         target_(plan.target()),
         plan_start_(plan.start()),
         plan_operations_(plan.operations()),
-        build_(std::move(plan), {.tasks = options.tasks}),
+        plan_(std::move(plan)),
         participant_(dds::participant_options(options.node, "termes coordinator")),
         world_events_(wakeup_),
         result_events_(wakeup_),
@@ -105,11 +106,12 @@ class CoordinatorNode {
 
   int run() {
     bound_.emplace(options_.node.max_seconds);
+    // Nothing may step the build before start() makes it.
     start_wall_ = Clock::now();
     fmt::print(stderr, "termes coordinator: {} operations on a {}x{} workspace, domain {}\n",
                plan_operations_, target_.rows(), target_.cols(), options_.node.domain);
     start();
-    give_up_ = build_.now() + max_ticks();
+    give_up_ = build_->now() + max_ticks();
     while (true) {
       pump();
       if (awaiting_) {
@@ -118,12 +120,12 @@ class CoordinatorNode {
       }
       if (!lost_.empty() || needs_resume_) resume_after_loss();
       admit_joiners();
-      if (build_.finished()) {
+      if (build_->finished()) {
         if (world_done()) return summary();
         continue;
       }
-      if (build_.robots_active() == 0) continue;  // wait for robots
-      if (build_.now() > give_up_)
+      if (build_->robots_active() == 0) continue;  // wait for robots
+      if (build_->now() > give_up_)
         throw Stop{kExitInternal,
                    fmt::format("internal error: the build did not finish within {} ticks",
                                max_ticks())};
@@ -134,7 +136,7 @@ class CoordinatorNode {
  private:
   int64_t max_ticks() const {
     return options_.max_ticks > 0 ? options_.max_ticks
-                                  : 4 * build_.graph().total_plan_ticks + 1000;
+                                  : 4 * build_->graph().total_plan_ticks + 1000;
   }
 
   // ---- input ----
@@ -212,6 +214,8 @@ class CoordinatorNode {
     bool on_grid = false;
     for (const auto& r : world_->robots) on_grid |= r.cell != kOffGrid;
     const bool restarted = world_->tick > 0 || world_->heights != plan_start_ || on_grid;
+    build_ = std::make_unique<coordinator::Build>(restarted ? rest_of_plan() : plan_,
+                                                  coordinator::BuildOptions{.tasks = options_.tasks});
     if (restarted) {
       // Every robot the world has on the grid must speak up (or be dropped
       // by the world) before the build can plan around it.
@@ -229,7 +233,7 @@ class CoordinatorNode {
       }
       std::sort(team.begin(), team.end());
       for (const auto& [id, cell] : team) enlist(id, cell);
-      build_.resume(world_->heights, team);
+      build_->resume(world_->heights, team);
       fmt::print(stderr,
                  "termes coordinator: resuming at world tick {} (version {}) with {} robots, {} on "
                  "the grid\n",
@@ -241,13 +245,53 @@ class CoordinatorNode {
       for (int32_t id : roster_.alive_ids()) {
         if (roster_.find(id)->status.on_grid()) continue;
         enlist(id, kOffGrid);
-        build_.add_robot(id);
+        build_->add_robot(id);
       }
     }
     joiners_.clear();
-    offset_ = world_->tick - build_.now();
+    offset_ = world_->tick - build_->now();
     started_ = true;
     publish_progress();
+  }
+
+  /// For a restarted coordinator: the plan's actions that have not
+  /// happened, from the world's heights. Changes to one cell happen in plan
+  /// order (the task graph orders every two writes of a cell), so the done
+  /// actions are, per cell, the first world_->changes[cell] of the plan's
+  /// actions on it. If the counts do not fit the plan, or the rest is not
+  /// legal from the heights as they stand, the whole plan goes to
+  /// Build::resume, which then plans the rest afresh.
+  Plan rest_of_plan() const {
+    const auto& changes = world_->changes;
+    const auto cells = static_cast<size_t>(grid_of(target_).cells());
+    if (changes.size() != cells) return plan_;
+    Plan rest = plan_;
+    rest.actions.clear();
+    rest.initial = world_->heights;
+    std::vector<uint32_t> done(cells, 0);
+    for (const Action& a : plan_.actions) {
+      auto& d = done[static_cast<size_t>(a.cell)];
+      if (d < changes[static_cast<size_t>(a.cell)])
+        ++d;
+      else
+        rest.actions.push_back(a);
+    }
+    if (done != changes) {
+      fmt::print(stderr, "termes coordinator: the world's changes do not fit the plan; "
+                         "replanning the rest\n");
+      return plan_;
+    }
+    if (const auto verdict = sim::check_plan(rest); !verdict.ok()) {
+      fmt::print(stderr,
+                 "termes coordinator: the plan's remaining {} actions are not legal from the "
+                 "world as it stands ({}); replanning the rest\n",
+                 rest.actions.size(), verdict.message());
+      return plan_;
+    }
+    fmt::print(stderr, "termes coordinator: {} of the plan's {} actions are done; {} to go\n",
+               plan_.actions.size() - rest.actions.size(), plan_.actions.size(),
+               rest.actions.size());
+    return rest;
   }
 
   bool on_grid_robots_heard() const {
@@ -289,9 +333,9 @@ class CoordinatorNode {
         continue;
       }
       enlist(id, kOffGrid);
-      build_.add_robot(id);
+      build_->add_robot(id);
       fmt::print(stderr, "termes coordinator: robot {} joins at tick {}\n", id,
-                 build_.now() + offset_);
+                 build_->now() + offset_);
       it = joiners_.erase(it);
     }
   }
@@ -299,10 +343,10 @@ class CoordinatorNode {
   // ---- ticks ----
 
   void step_and_publish() {
-    const HeightMap before = build_.heights();
+    const HeightMap before = build_->heights();
     std::vector<ScheduleEvent> events;
-    while (events.empty() && !build_.finished() && build_.now() <= give_up_)
-      events = build_.step();
+    while (events.empty() && !build_->finished() && build_->now() <= give_up_)
+      events = build_->step();
     if (events.empty()) return;
     const Grid g = grid_of(before);
     const int64_t build_tick = events.front().tick;
@@ -417,12 +461,12 @@ class CoordinatorNode {
     reassigned_ += static_cast<int64_t>(lost_.size());
     lost_.clear();
     needs_resume_ = false;
-    build_.resume(world_->heights, team);
+    build_->resume(world_->heights, team);
     ops_at_resume_ = operations_;
-    offset_ = world_->tick - build_.now();
-    give_up_ = build_.now() + max_ticks();
+    offset_ = world_->tick - build_->now();
+    give_up_ = build_->now() + max_ticks();
     fmt::print(stderr, "termes coordinator: resumed at tick {} with {} robots ({} resumptions)\n",
-               world_->tick, team.size(), build_.resumptions());
+               world_->tick, team.size(), build_->resumptions());
     publish_progress();
   }
 
@@ -436,14 +480,14 @@ class CoordinatorNode {
     p.coordinator = options_.coordinator_id;
     p.operations_done = operations_;
     // What is done plus what the plan being executed still holds.
-    const int64_t total = build_.resumptions()
-                              ? ops_at_resume_ + build_.current_plan().operations()
+    const int64_t total = build_->resumptions()
+                              ? ops_at_resume_ + build_->current_plan().operations()
                               : plan_operations_;
     p.operations_total = std::max(total, operations_);
-    p.tick = std::max<int64_t>(0, build_.now() + offset_);
-    p.robots_active = build_.robots_active();
-    p.reassignments = reassigned_ + build_.stats().reassignments;
-    p.finished = build_.finished();
+    p.tick = std::max<int64_t>(0, build_->now() + offset_);
+    p.robots_active = build_->robots_active();
+    p.reassignments = reassigned_ + build_->stats().reassignments;
+    p.finished = build_->finished();
     progress_.write(dds::to_wire(p));
   }
 
@@ -457,8 +501,8 @@ class CoordinatorNode {
         "rejected=0 wall_seconds={:.2f} rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} "
         "detect_max_s={:.3f}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
-        plan_operations_, robots_used_.size(), build_.resumptions(),
-        reassigned_ + build_.stats().reassignments, detections_.size(), wall,
+        plan_operations_, robots_used_.size(), build_->resumptions(),
+        reassigned_ + build_->stats().reassignments, detections_.size(), wall,
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()));
     std::fflush(stdout);
@@ -473,7 +517,8 @@ class CoordinatorNode {
   HeightMap target_;
   HeightMap plan_start_;
   int64_t plan_operations_;
-  coordinator::Build build_;
+  Plan plan_;
+  std::unique_ptr<coordinator::Build> build_;
   dds::Participant participant_;
   dds::Wakeup wakeup_;
   dds::ReaderEvents world_events_;

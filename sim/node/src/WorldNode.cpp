@@ -50,6 +50,7 @@ class WorldNode {
       : options_(options),
         target_(std::move(start.target)),
         model_(start.start),
+        changes_(static_cast<size_t>(model_.grid().cells()), 0),
         participant_(dds::participant_options(options.node, "termes world")),
         assignment_events_(wakeup_),
         result_events_(wakeup_),
@@ -72,6 +73,7 @@ class WorldNode {
     tick_ = saved.tick;
     version_ = saved.version;
     rejected_ = saved.rejected;
+    if (saved.changes.size() == changes_.size()) changes_ = saved.changes;
     for (const dds::WorldRobot& r : saved.robots) {
       if (r.cell >= 0 && !model_.place_robot(r.robot, r.cell, r.carrying))
         throw InputError(options_.state_file,
@@ -245,6 +247,7 @@ class WorldNode {
       for (const ScheduleEvent& e : events) {
         if (e.action != RobotAction::Place && e.action != RobotAction::Remove) continue;
         ++version_;
+        ++changes_[static_cast<size_t>(e.cell)];
         last_change_ =
             dds::WorldChange{e.robot, e.cell, e.action == RobotAction::Place ? 1 : -1};
       }
@@ -271,6 +274,7 @@ class WorldNode {
     w.rejected = rejected_;
     const auto p = pending_.find(tick_);
     w.pending = p == pending_.end() ? 0 : static_cast<int32_t>(p->second.assigned.size());
+    w.changes = changes_;
     std::set<int32_t> ids;
     for (const auto& [robot, seq] : settled_) ids.insert(robot);
     for (const auto& [robot, cell] : model_.robots_on_grid()) ids.insert(robot);
@@ -286,7 +290,7 @@ class WorldNode {
     const dds::WorldSnapshot w = snapshot();
     if (!options_.state_file.empty()) {
       try {
-        save_world_state({w.heights, w.tick, w.version, w.rejected, w.robots},
+        save_world_state({w.heights, w.tick, w.version, w.rejected, w.robots, w.changes},
                          options_.state_file);
       } catch (const InputError& e) {
         fmt::print(stderr, "termes world: cannot save the state: {}\n", e.what());
@@ -303,6 +307,7 @@ class WorldNode {
   WorldOptions options_;
   HeightMap target_;
   sim::WorldModel model_;
+  std::vector<uint32_t> changes_;  // per cell: blocks placed or removed since version 0
   int64_t tick_ = 0;
   uint64_t version_ = 0;
   uint64_t rejected_ = 0;

@@ -27,7 +27,13 @@ void save_world_state(const WorldStateFile& s, const std::string& path) {
     out += fmt::format("{}[{},{},{},{},{}]", i ? "," : "", r.robot, r.cell < 0 ? -1 : g.row(r.cell),
                        r.cell < 0 ? -1 : g.col(r.cell), r.carrying ? 1 : 0, r.sequence);
   }
-  out += "]}\n";
+  out += "]";
+  if (!s.changes.empty()) {
+    out += ",\"changes\":[";
+    for (size_t i = 0; i < s.changes.size(); ++i) out += fmt::format("{}{}", i ? "," : "", s.changes[i]);
+    out += "]";
+  }
+  out += "}\n";
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw InputError(tmp, std::strerror(errno));
@@ -71,6 +77,9 @@ WorldStateFile load_world_state(const std::string& path) {
       s.version = static_cast<uint64_t>(json.read_int(0, INT64_MAX));
     } else if (key == "rejected") {
       s.rejected = static_cast<uint64_t>(json.read_int(0, INT64_MAX));
+    } else if (key == "changes") {
+      json.begin_array();
+      while (json.next_item()) s.changes.push_back(static_cast<uint32_t>(json.read_int(0, UINT32_MAX)));
     } else if (key == "robots") {
       json.begin_array();
       while (json.next_item()) {
@@ -95,6 +104,8 @@ WorldStateFile load_world_state(const std::string& path) {
   if (!have_format) throw InputError(path, "missing \"format\"");
   if (!have_heights) throw InputError(path, "missing \"heights\"");
   const Grid g = grid_of(s.heights);
+  if (!s.changes.empty() && static_cast<int64_t>(s.changes.size()) != g.cells())
+    throw InputError(path, "\"changes\" does not have one count per cell");
   for (const RawRobot& r : raw) {
     dds::WorldRobot w;
     w.robot = static_cast<int32_t>(r.id);

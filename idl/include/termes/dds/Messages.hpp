@@ -87,6 +87,9 @@ struct WorldSnapshot {
   uint64_t rejected = 0;  ///< ticks refused because an action in them broke a rule
   int32_t pending = 0;    ///< assignments seen for `tick` that are not settled yet
   std::vector<WorldRobot> robots;  ///< by robot id, each once
+  /// Blocks placed or removed per cell since version 0, row-major; empty
+  /// if not counted.
+  std::vector<uint32_t> changes;
 };
 
 /// How far a coordinator has got (topic rt/termes/build_progress).

@@ -13,14 +13,17 @@ inline constexpr const char* kWorldStateFormat = "termes-world/1";
 
 /// What termes world keeps on disk so that it can restart where it stood:
 ///   {"format":"termes-world/1","heights":[[...],...],"tick":T,"version":V,
-///    "rejected":N,"robots":[[id,row,col,carrying01,sequence],...]}
-/// (row = col = -1 off-grid).
+///    "rejected":N,"robots":[[id,row,col,carrying01,sequence],...],
+///    "changes":[...]}
+/// (row = col = -1 off-grid; changes: blocks placed or removed per cell,
+/// row-major).
 struct WorldStateFile {
   HeightMap heights;
   int64_t tick = 0;
   uint64_t version = 0;
   uint64_t rejected = 0;
   std::vector<dds::WorldRobot> robots;
+  std::vector<uint32_t> changes;  ///< per cell, row-major; empty = none counted
 };
 
 /// Writes `state` to `path` durably: to a temporary file next to it,
