@@ -20,3 +20,16 @@ target_compile_definitions(termes_dds_tests PRIVATE
 add_dependencies(termes_dds_tests termes_dds_robot)
 gtest_discover_tests(termes_dds_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120)
+
+# The fleet end to end: world, coordinator and agents as processes of the
+# termes binary (issue 5). Each test bounds its processes (--max-seconds)
+# and its own run time.
+add_executable(termes_fleet_tests test_fleet.cpp)
+target_link_libraries(termes_fleet_tests PRIVATE termes::dds termes::world_node termes::planner
+  GTest::gtest GTest::gtest_main fmt::fmt termes_warnings)
+target_include_directories(termes_fleet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(termes_fleet_tests PRIVATE TERMES_EXE="$<TARGET_FILE:termes>"
+  TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_dependencies(termes_fleet_tests termes)
+gtest_discover_tests(termes_fleet_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120)

@@ -1,0 +1,230 @@
+// The fleet end to end: termes world, coordinator and agent as separate
+// processes on a loopback-only profile, each test on a domain of its own.
+// The world's saved state is the independent witness: its heights must
+// equal the target, nothing may have been rejected, and the blocks it
+// applied must be the plan's. Timings are printed for the README, and only
+// the 2 s failure-detection bound of issue 5 is asserted.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "dds/DdsTest.hpp"
+#include "dds/FleetProcess.hpp"
+#include "termes/core/StructureFile.hpp"
+#include "termes/dds/Node.hpp"
+#include "termes/planner/Planner.hpp"
+#include "termes/world_node/WorldStateFile.hpp"
+
+namespace termes::dds::test {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+const std::string kData = TERMES_DATA_DIR;
+
+/// One fleet run: a scratch directory and the options every node shares.
+class Fleet {
+ public:
+  Fleet(const std::string& name, uint32_t domain_offset, std::string input)
+      : input_(std::move(input)),
+        dir_(fs::temp_directory_path() / fmt::format("termes-fleet-{}-{}", name, ::getpid())),
+        common_({"--domain", std::to_string(test_domain(domain_offset)), "--profile", "loopback",
+                 "--partition", test_partition(), "--max-seconds", "100"}) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~Fleet() {
+    processes_.clear();  // kill whatever is left
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  NodeProcess& start(const std::string& name, std::vector<std::string> args) {
+    args.insert(args.end(), common_.begin(), common_.end());
+    const std::string base = (dir_ / name).string();
+    processes_.push_back(
+        std::make_unique<NodeProcess>(TERMES_EXE, std::move(args), base + ".out", base + ".err"));
+    EXPECT_TRUE(processes_.back()->started()) << name;
+    return *processes_.back();
+  }
+  NodeProcess& world() { return start("world", {"world", input_, "--state", state_path()}); }
+  NodeProcess& coordinator(const std::string& name = "coordinator") {
+    return start(name, {"coordinator", input_});
+  }
+  NodeProcess& agent(int32_t id, int32_t count, double time_scale) {
+    return start(fmt::format("agent{}", id),
+                 {"agent", "--id", std::to_string(id), "--count", std::to_string(count),
+                  "--time-scale", fmt::format("{}", time_scale)});
+  }
+
+  std::string state_path() const { return (dir_ / "world.json").string(); }
+  /// The world's last saved state, if it has saved one yet.
+  std::optional<world_node::WorldStateFile> state() const {
+    try {
+      if (fs::exists(state_path())) return world_node::load_world_state(state_path());
+    } catch (const std::exception&) {
+    }
+    return std::nullopt;
+  }
+  /// Waits until the world has settled `tick` ticks.
+  bool wait_for_tick(int64_t tick, std::chrono::seconds timeout = 60s) {
+    return eventually(
+        [&] {
+          const auto s = state();
+          return s && s->tick >= tick;
+        },
+        timeout);
+  }
+  static bool HasFailure() { return ::testing::Test::HasFailure(); }
+
+ private:
+  std::string input_;
+  fs::path dir_;
+  std::vector<std::string> common_;
+  std::vector<std::unique_ptr<NodeProcess>> processes_;
+};
+
+/// What the build must end with, computed here from the input, not taken
+/// from any node: the target on the workspace, and the plan's operations.
+struct Expected {
+  HeightMap target;
+  int64_t operations;
+};
+Expected expected(const std::string& input) {
+  const Plan plan = planner::make_plan(read_structure(input));
+  return {plan.target(), plan.operations()};
+}
+
+/// Stops the world first (so its state keeps every robot it knew), then
+/// checks its final state against the expectation.
+void expect_built(Fleet& fleet, NodeProcess& world, const Expected& want, bool exact_operations) {
+  world.signal(SIGTERM);
+  ASSERT_EQ(world.wait_for(20s), 0) << world.err();
+  const auto state = fleet.state();
+  ASSERT_TRUE(state) << "the world saved no state";
+  EXPECT_EQ(state->heights, want.target) << "the world's final heights are not the target";
+  EXPECT_EQ(state->rejected, 0u) << world.err();
+  if (exact_operations) {
+    EXPECT_EQ(state->version, static_cast<uint64_t>(want.operations))
+        << "blocks the world applied vs the plan's operations";
+  }
+  for (const auto& r : state->robots) EXPECT_EQ(r.cell, -1) << "robot " << r.robot << " left on";
+  EXPECT_NE(world.out().find("target=reached"), std::string::npos) << world.out();
+}
+
+void print_summary(const std::string& test, const NodeProcess& coordinator) {
+  const std::string out = coordinator.out();
+  std::printf("%s: %s", test.c_str(), out.c_str());
+  std::printf("%s: assignment round trip p50 %s ms, p99 %s ms\n", test.c_str(),
+              summary_value(out, "rtt_p50_ms").c_str(), summary_value(out, "rtt_p99_ms").c_str());
+}
+
+TEST(Fleet, EightAgentProcessesBuildTheTajMahal) {
+  const std::string input = kData + "/taj_mahal.txt";
+  const Expected want = expected(input);
+  Fleet fleet("taj", 20, input);
+  NodeProcess& world = fleet.world();
+  std::vector<NodeProcess*> agents;
+  for (int32_t k = 0; k < 8; ++k) agents.push_back(&fleet.agent(k, 1, 0.0002));
+  NodeProcess& coordinator = fleet.coordinator();
+  ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
+  print_summary("taj_mahal", coordinator);
+  EXPECT_EQ(summary_value(coordinator.out(), "robots_used"), "8");
+  EXPECT_EQ(summary_value(coordinator.out(), "operations"), std::to_string(want.operations));
+  expect_built(fleet, world, want, true);
+}
+
+/// The wall-clock second at which the coordinator logged robot `robot` lost.
+std::optional<double> lost_at(const std::string& log, int32_t robot) {
+  const std::regex re(fmt::format("robot {} lost \\(([a-z ]+)\\) at wall ([0-9.]+)", robot));
+  std::smatch m;
+  if (!std::regex_search(log, m, re)) return std::nullopt;
+  return std::stod(m[2]);
+}
+
+TEST(Fleet, AKilledAgentsWorkGoesToTheOthers) {
+  const std::string input = kData + "/taj_mahal.txt";
+  const Expected want = expected(input);
+  Fleet fleet("kill-agent", 21, input);
+  NodeProcess& world = fleet.world();
+  std::vector<NodeProcess*> agents;
+  for (int32_t k = 0; k < 8; ++k) agents.push_back(&fleet.agent(k, 1, 0.0005));
+  NodeProcess& coordinator = fleet.coordinator();
+  ASSERT_TRUE(fleet.wait_for_tick(120)) << coordinator.err();
+  const double killed = wall_seconds();
+  agents[3]->signal(SIGKILL);  // no goodbye on the wire
+  ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
+  print_summary("robot_failure", coordinator);
+  const auto detected = lost_at(coordinator.err(), 3);
+  ASSERT_TRUE(detected) << coordinator.err();
+  std::printf("robot_failure: the coordinator noticed the killed robot %.3f s after SIGKILL\n",
+              *detected - killed);
+  EXPECT_LT(*detected - killed, 2.0) << "issue 5: within 2 s";
+  EXPECT_EQ(summary_value(coordinator.out(), "robots_lost"), "1");
+  // Its unfinished work was planned again, so the total may differ from
+  // the plan's; what stands must still be exactly the target.
+  expect_built(fleet, world, want, false);
+}
+
+TEST(Fleet, ARestartedCoordinatorRedoesNothing) {
+  const std::string input = kData + "/taj_mahal.txt";
+  const Expected want = expected(input);
+  Fleet fleet("restart", 22, input);
+  NodeProcess& world = fleet.world();
+  for (int32_t k = 0; k < 2; ++k) fleet.agent(4 * k, 4, 0.0005);
+  NodeProcess& first = fleet.coordinator("coordinator1");
+  ASSERT_TRUE(fleet.wait_for_tick(150)) << first.err();
+  first.signal(SIGKILL);
+  ASSERT_TRUE(first.wait_for(10s));
+  const auto at_kill = fleet.state();
+  ASSERT_TRUE(at_kill);
+  NodeProcess& second = fleet.coordinator("coordinator2");
+  ASSERT_EQ(second.wait_for(100s), 0) << second.err();
+  print_summary("coordinator_restart", second);
+  EXPECT_NE(second.err().find("resuming at world tick"), std::string::npos) << second.err();
+  EXPECT_NE(second.err().find("actions are done"), std::string::npos)
+      << "the restart should go on with the plan's own remaining actions\n"
+      << second.err();
+  expect_built(fleet, world, want, true);  // nothing redone, nothing lost
+}
+
+TEST(Fleet, LateAgentsGetWork) {
+  const std::string input = kData + "/stepped_pyramid.txt";
+  const Expected want = expected(input);
+  Fleet fleet("late", 23, input);
+  NodeProcess& world = fleet.world();
+  NodeProcess& coordinator = fleet.coordinator();
+  // The coordinator is up, with no robots at all, before the first agent.
+  ASSERT_TRUE(eventually([&] { return fleet.state().has_value(); }, 30s));
+  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(coordinator.running()) << coordinator.err();
+  fleet.agent(0, 2, 0.002);
+  ASSERT_TRUE(fleet.wait_for_tick(15)) << coordinator.err();
+  fleet.agent(2, 2, 0.002);  // mid-build
+  ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
+  print_summary("late_join", coordinator);
+  const std::regex joined("robot 2 joins at tick ([0-9]+)");
+  std::smatch m;
+  const std::string log = coordinator.err();
+  ASSERT_TRUE(std::regex_search(log, m, joined)) << log;
+  EXPECT_GE(std::stoll(m[1]), 15) << "robot 2 joined mid-build";
+  expect_built(fleet, world, want, true);
+  const auto state = fleet.state();
+  ASSERT_TRUE(state);
+  for (int32_t id = 0; id < 4; ++id) {
+    const auto it = std::find_if(state->robots.begin(), state->robots.end(),
+                                 [&](const WorldRobot& r) { return r.robot == id; });
+    ASSERT_NE(it, state->robots.end()) << "robot " << id << " never acted";
+    EXPECT_GT(it->sequence, 0u) << "robot " << id << " got no work";
+  }
+}
+
+}  // namespace
+}  // namespace termes::dds::test
