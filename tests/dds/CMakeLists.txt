@@ -33,3 +33,11 @@ target_compile_definitions(termes_fleet_tests PRIVATE TERMES_EXE="$<TARGET_FILE:
 add_dependencies(termes_fleet_tests termes)
 gtest_discover_tests(termes_fleet_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120)
+
+# Several hosts: world and coordinator in one network namespace, agents in
+# another, over veth with the discovery-server profile. Skipped (and says
+# so) where namespaces cannot be made.
+add_test(NAME dds.fleet.multi_host
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multi_host.sh $<TARGET_FILE:termes>
+    ${PROJECT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/deploy/profiles)
+set_tests_properties(dds.fleet.multi_host PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -35,6 +35,10 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 constexpr int kExitUnfinished = 4;
 
+/// How long a fresh build waits, after the first robot appears, for the
+/// others.
+constexpr auto kGather = 500ms;
+
 /// A failure that ends the node with an exit status and one stderr line.
 struct Stop {
   int status;
@@ -241,7 +245,10 @@ class CoordinatorNode {
                  std::count_if(team.begin(), team.end(),
                                [](const auto& m) { return m.second != kOffGrid; }));
     } else {
+      // The first robot starts the build; a moment more lets the others
+      // that started with it join at tick 0 rather than one by one.
       while (roster_.alive_ids().empty()) pump(50ms);
+      for (const auto gather = Clock::now() + kGather; Clock::now() < gather;) pump();
       for (int32_t id : roster_.alive_ids()) {
         if (roster_.find(id)->status.on_grid()) continue;
         enlist(id, kOffGrid);
