@@ -8,11 +8,12 @@ add_executable(termes_dds_robot robot_process.cpp)
 target_link_libraries(termes_dds_robot PRIVATE termes::dds termes_warnings)
 
 add_executable(termes_dds_tests
+  test_action_times.cpp
   test_convert.cpp
   test_topics.cpp
   test_transport.cpp
   test_world_model.cpp)
-target_link_libraries(termes_dds_tests PRIVATE termes::dds termes::sim GTest::gtest GTest::gmock GTest::gtest_main fmt::fmt
+target_link_libraries(termes_dds_tests PRIVATE termes::dds termes::sim termes::robot_agent GTest::gtest GTest::gmock GTest::gtest_main fmt::fmt
   termes_warnings)
 target_include_directories(termes_dds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(termes_dds_tests PRIVATE
@@ -24,7 +25,7 @@ gtest_discover_tests(termes_dds_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
 # The fleet end to end: world, coordinator and agents as processes of the
 # termes binary (issue 5). Each test bounds its processes (--max-seconds)
 # and its own run time.
-add_executable(termes_fleet_tests test_fleet.cpp)
+add_executable(termes_fleet_tests test_fleet.cpp test_nodes.cpp)
 target_link_libraries(termes_fleet_tests PRIVATE termes::dds termes::world_node termes::planner
   GTest::gtest GTest::gtest_main fmt::fmt termes_warnings)
 target_include_directories(termes_fleet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

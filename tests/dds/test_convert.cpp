@@ -350,3 +350,73 @@ TEST(DdsConvert, ValueOfAFailureIsABug) {
 
 }  // namespace
 }  // namespace termes::dds
+
+namespace termes::dds {
+namespace {
+
+TEST(DdsConvert, WorldStateCarriesTickRejectedRobotsAndChanges) {
+  WorldSnapshot w;
+  w.version = 2;
+  w.heights = termes::test::matrix({{0, 1, 1}, {0, 0, 0}});
+  w.last_change = WorldChange{.robot = 9, .cell = 2, .delta = 1};
+  w.tick = 40;
+  w.rejected = 1;
+  w.pending = 3;
+  w.robots = {{.robot = 2, .cell = 3, .carrying = true, .sequence = 17},
+              {.robot = 9, .cell = -1, .carrying = false, .sequence = 4}};
+  w.changes = {0, 1, 1, 0, 0, 0};
+  const auto back = from_wire(to_wire(w));
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->tick, 40);
+  EXPECT_EQ(back->rejected, 1u);
+  EXPECT_EQ(back->pending, 3);
+  EXPECT_EQ(back->robots, w.robots);
+  EXPECT_EQ(back->changes, w.changes);
+}
+
+TEST(DdsConvert, WorldStateRefusesInconsistentRobotsAndChanges) {
+  WorldSnapshot w;
+  w.heights = termes::test::matrix({{0, 0}, {0, 0}});
+  w.robots = {{.robot = 1, .cell = 0}, {.robot = 2, .cell = 3}};
+  const auto good = to_wire(w);
+  ASSERT_TRUE(from_wire(good));
+  auto m = good;
+  m.robot_cols().pop_back();
+  expect_refused(from_wire(m), "robot sequences of different lengths");
+  m = good;
+  m.robot_ids()[1] = 1;
+  expect_refused(from_wire(m), "robot_ids are not strictly increasing at robot 1");
+  m = good;
+  m.robot_rows()[1] = 0;
+  m.robot_cols()[1] = 0;
+  expect_refused(from_wire(m), "robot 2 stands on (0, 0), which another robot occupies");
+  m = good;
+  m.robot_rows()[0] = 5;
+  expect_refused(from_wire(m), "robot 1: cell (5, 0) is outside the 2x2 workspace");
+  m = good;
+  m.changes({1, 2, 3});
+  expect_refused(from_wire(m), "3 change counts for a 2x2 workspace");
+  m = good;
+  m.tick(-1);
+  expect_refused(from_wire(m), "tick -1 is outside");
+  m = good;
+  m.pending(-2);
+  expect_refused(from_wire(m), "pending -2 is outside");
+}
+
+TEST(DdsConvert, AssignmentCarriesHowManyRobotsActInItsTick) {
+  Assignment a;
+  a.robot = 3;
+  a.action = RobotAction::Move;
+  a.cell = kGrid.index(1, 1);
+  a.tick_robots = 12;
+  const auto back = from_wire(to_wire(a, kGrid), kGrid);
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->tick_robots, 12);
+  auto m = to_wire(a, kGrid);
+  m.tick_robots(0);
+  expect_refused(from_wire(m, kGrid), "tick_robots 0 is outside [1, 65536]");
+}
+
+}  // namespace
+}  // namespace termes::dds
