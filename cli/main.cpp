@@ -496,7 +496,8 @@ int main(int argc, char** argv) {
   // The fleet (issue 5): thin shells over the node libraries.
   world_node::WorldOptions world_options;
   auto* worldc = app.add_subcommand(
-      "world", "The simulated world as a DDS node: judges and applies every tick (deploy/FLEET.md)");
+      "world",
+      "The simulated world as a DDS node: judges and applies every tick (deploy/FLEET.md)");
   worldc->add_option("input", world_options.input, "Structure file, or a termes-plan/1 file")
       ->required();
   worldc->add_option("--state", world_options.state_file,
@@ -513,8 +514,9 @@ int main(int argc, char** argv) {
   coordc->add_option("--task-size", coord_options.tasks.max_trips_per_task, "Most trips per task")
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
-  coordc->add_option("--max-ticks", coord_options.max_ticks,
-                     "Give up after this many ticks (0 = 4 x the plan's ticks + 1000)")
+  coordc
+      ->add_option("--max-ticks", coord_options.max_ticks,
+                   "Give up after this many ticks (0 = 4 x the plan's ticks + 1000)")
       ->check(CLI::Range(int64_t{0}, limits::kMaxMakespan))
       ->capture_default_str();
   add_node_options(coordc, coord_options.node);
@@ -528,9 +530,10 @@ int main(int argc, char** argv) {
   agentc->add_option("--count", agent_options.count, "Robots in this process (ids id..id+count-1)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  agentc->add_option("--time-scale", agent_options.time_scale,
-                     "Wall seconds per modelled second (0 = instant; TERMES durations: move 7.6 "
-                     "s, climb up 19.0, climb down 10.9, turn 6.4, pick up 5.6, place 21.6)")
+  agentc
+      ->add_option("--time-scale", agent_options.time_scale,
+                   "Wall seconds per modelled second (0 = instant; TERMES durations: move 7.6 "
+                   "s, climb up 19.0, climb down 10.9, turn 6.4, pick up 5.6, place 21.6)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   add_node_options(agentc, agent_options.node);
@@ -543,8 +546,9 @@ int main(int argc, char** argv) {
   launchc->add_option("-k,--robots", launch_options.robots, "Robots")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  launchc->add_option("--agents", launch_options.agents,
-                      "Agent processes (0 = one per robot, at most 8)")
+  launchc
+      ->add_option("--agents", launch_options.agents,
+                   "Agent processes (0 = one per robot, at most 8)")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   launchc->add_option("--time-scale", launch_options.time_scale, "Passed to the agents")

@@ -316,8 +316,8 @@ Decoded<WorldSnapshot> from_wire(const wire::WorldState_& m) {
                           m.robot_carrying().size(), m.robot_sequences().size()));
   }
   if (robots > static_cast<size_t>(limits::kMaxRobots)) {
-    return refuse<WorldSnapshot>(type, fmt::format("{} robots; at most {}", robots,
-                                                   limits::kMaxRobots));
+    return refuse<WorldSnapshot>(type,
+                                 fmt::format("{} robots; at most {}", robots, limits::kMaxRobots));
   }
   w.robots.reserve(robots);
   std::vector<bool> occupied(static_cast<size_t>(cells), false);
@@ -336,8 +336,8 @@ Decoded<WorldSnapshot> from_wire(const wire::WorldState_& m) {
       r.cell = grid.index(row, col);
       if (occupied[static_cast<size_t>(r.cell)]) {
         return refuse<WorldSnapshot>(
-            type, fmt::format("robot {} stands on ({}, {}), which another robot occupies",
-                              r.robot, row, col));
+            type, fmt::format("robot {} stands on ({}, {}), which another robot occupies", r.robot,
+                              row, col));
       }
       occupied[static_cast<size_t>(r.cell)] = true;
     }

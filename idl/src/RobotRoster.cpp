@@ -44,7 +44,8 @@ std::vector<RobotRoster::Change> RobotRoster::update(Reader<wire::RobotState_>& 
     const auto d = from_wire(t.sample, grid);
     if (!d) {
       // Rate-limited: a broken peer may send thousands.
-      if (refused_++ < 20) fmt::print(stderr, "termes {}: refused a sample: {}\n", node_, d.error());
+      if (refused_++ < 20)
+        fmt::print(stderr, "termes {}: refused a sample: {}\n", node_, d.error());
       continue;
     }
     instances_[instance] = d->robot;

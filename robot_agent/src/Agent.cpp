@@ -53,9 +53,9 @@ class AgentNode {
  public:
   AgentNode(const AgentOptions& options, const DriverFactory& drivers)
       : options_(options),
-        participant_(dds::participant_options(
-            options.node, fmt::format("termes agent {}..{}", options.first_id,
-                                      options.first_id + options.count - 1))),
+        participant_(dds::participant_options(options.node,
+                                              fmt::format("termes agent {}..{}", options.first_id,
+                                                          options.first_id + options.count - 1))),
         assignment_events_(wakeup_),
         world_events_(wakeup_),
         states_(participant_.writer<wire::RobotState_>()),
@@ -207,8 +207,7 @@ class AgentNode {
         c.from_height = before.cell >= 0 ? h.data()[before.cell] : 0;
         c.to_height = a.cell >= 0 ? h.data()[a.cell] : 0;
       }
-      const DriverOutcome outcome =
-          a.action ? r.driver->execute(c, stop_) : DriverOutcome::Done;
+      const DriverOutcome outcome = a.action ? r.driver->execute(c, stop_) : DriverOutcome::Done;
       if (stop_) return;  // interrupted: report nothing, a restarted agent starts afresh
       dds::ActionResult result;
       result.robot = r.id;

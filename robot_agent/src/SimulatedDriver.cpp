@@ -57,8 +57,8 @@ DriverOutcome SimulatedDriver::execute(const DriverCommand& c, const std::atomic
   while (std::chrono::steady_clock::now() < end) {
     if (stop) return DriverOutcome::Failed;
     const auto left = end - std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
-        left, std::chrono::milliseconds(20)));
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(left, std::chrono::milliseconds(20)));
   }
   pose_ = timed.after;
   return DriverOutcome::Done;

@@ -80,9 +80,10 @@ Verdict WorldModel::validate(int64_t tick, std::span<const ScheduleEvent> events
     if (e.robot < 0 || e.robot >= limits::kMaxRobots)
       return malformed(fmt::format("robot id outside [0, {})", limits::kMaxRobots));
     if (prev && e.robot <= prev->robot)
-      return malformed(fmt::format("comes after robot {}; events must be sorted by robot, one "
-                                   "per robot per tick",
-                                   prev->robot));
+      return malformed(
+          fmt::format("comes after robot {}; events must be sorted by robot, one "
+                      "per robot per tick",
+                      prev->robot));
     if (static_cast<uint8_t>(e.action) > static_cast<uint8_t>(RobotAction::Exit))
       return malformed("unknown action");
     if (e.action != RobotAction::Exit && (e.cell < 0 || e.cell >= grid_.cells()))

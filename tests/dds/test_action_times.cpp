@@ -20,13 +20,12 @@ TEST(ActionTimes, DefaultsAreTheTermesFigures) {
 }
 
 TEST(ActionTimes, EnteringFacesInwardAndPicksUpItsBlockFirst) {
-  const auto flat = time_action(kTimes, kGrid, {}, RobotAction::Enter, kGrid.index(0, 2), false,
-                                0, 0);
+  const auto flat =
+      time_action(kTimes, kGrid, {}, RobotAction::Enter, kGrid.index(0, 2), false, 0, 0);
   EXPECT_DOUBLE_EQ(flat.seconds, 7.6);
   EXPECT_EQ(flat.after.cell, kGrid.index(0, 2));
   EXPECT_EQ(flat.after.heading, Heading::South);
-  const auto up = time_action(kTimes, kGrid, {}, RobotAction::Enter, kGrid.index(2, 4), true, 0,
-                              1);
+  const auto up = time_action(kTimes, kGrid, {}, RobotAction::Enter, kGrid.index(2, 4), true, 0, 1);
   EXPECT_DOUBLE_EQ(up.seconds, 5.6 + 19.0);
   EXPECT_EQ(up.after.heading, Heading::West);
 }
@@ -51,8 +50,7 @@ TEST(ActionTimes, BlocksAndExitsAndWaits) {
       time_action(kTimes, kGrid, east, RobotAction::Place, kGrid.index(1, 2), false, 0, 0).seconds,
       21.6);
   EXPECT_DOUBLE_EQ(
-      time_action(kTimes, kGrid, east, RobotAction::Remove, kGrid.index(2, 1), false, 0, 1)
-          .seconds,
+      time_action(kTimes, kGrid, east, RobotAction::Remove, kGrid.index(2, 1), false, 0, 1).seconds,
       6.4 + 5.6);
   EXPECT_DOUBLE_EQ(
       time_action(kTimes, kGrid, {}, RobotAction::Place, kGrid.index(0, 0), false, 0, 0).seconds,

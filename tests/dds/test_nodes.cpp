@@ -29,8 +29,10 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 std::vector<std::string> node_args(uint32_t offset) {
-  return {"--domain",    std::to_string(test_domain(offset)), "--profile", "loopback",
-          "--partition", test_partition(),                    "--max-seconds", "60"};
+  return {"--domain",      std::to_string(test_domain(offset)),
+          "--profile",     "loopback",
+          "--partition",   test_partition(),
+          "--max-seconds", "60"};
 }
 
 std::string scratch(const std::string& name) {

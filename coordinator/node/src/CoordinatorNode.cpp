@@ -65,9 +65,8 @@ Plan load_plan(const CoordinatorNodeOptions& o) {
     plan = planner::make_plan(read_structure(o.input), {.tree = *kind});
     const auto verdict = sim::check_plan(plan);
     if (!verdict.ok())
-      throw Stop{kExitInternal,
-                 fmt::format("internal error: the {} plan is illegal: {}", o.tree,
-                             verdict.message())};
+      throw Stop{kExitInternal, fmt::format("internal error: the {} plan is illegal: {}", o.tree,
+                                            verdict.message())};
   }
   for (const Action& a : plan.actions)
     if (a.carry) throw InputError(o.input, "plans with carried blocks (--reuse) are single-robot");
@@ -130,9 +129,9 @@ class CoordinatorNode {
       }
       if (build_->robots_active() == 0) continue;  // wait for robots
       if (build_->now() > give_up_)
-        throw Stop{kExitInternal,
-                   fmt::format("internal error: the build did not finish within {} ticks",
-                               max_ticks())};
+        throw Stop{
+            kExitInternal,
+            fmt::format("internal error: the build did not finish within {} ticks", max_ticks())};
       step_and_publish();
     }
   }
@@ -218,8 +217,8 @@ class CoordinatorNode {
     bool on_grid = false;
     for (const auto& r : world_->robots) on_grid |= r.cell != kOffGrid;
     const bool restarted = world_->tick > 0 || world_->heights != plan_start_ || on_grid;
-    build_ = std::make_unique<coordinator::Build>(restarted ? rest_of_plan() : plan_,
-                                                  coordinator::BuildOptions{.tasks = options_.tasks});
+    build_ = std::make_unique<coordinator::Build>(
+        restarted ? rest_of_plan() : plan_, coordinator::BuildOptions{.tasks = options_.tasks});
     if (restarted) {
       // Every robot the world has on the grid must speak up (or be dropped
       // by the world) before the build can plan around it.
@@ -231,8 +230,8 @@ class CoordinatorNode {
         if (r.cell != kOffGrid) team.emplace_back(r.robot, r.cell);
       for (int32_t id : roster_.alive_ids()) {
         const auto& s = roster_.find(id)->status;
-        if (!s.on_grid() && std::none_of(team.begin(), team.end(),
-                                         [&](const auto& m) { return m.first == id; }))
+        if (!s.on_grid() &&
+            std::none_of(team.begin(), team.end(), [&](const auto& m) { return m.first == id; }))
           team.emplace_back(id, kOffGrid);
       }
       std::sort(team.begin(), team.end());
@@ -284,8 +283,9 @@ class CoordinatorNode {
         rest.actions.push_back(a);
     }
     if (done != changes) {
-      fmt::print(stderr, "termes coordinator: the world's changes do not fit the plan; "
-                         "replanning the rest\n");
+      fmt::print(stderr,
+                 "termes coordinator: the world's changes do not fit the plan; "
+                 "replanning the rest\n");
       return plan_;
     }
     if (const auto verdict = sim::check_plan(rest); !verdict.ok()) {
@@ -333,8 +333,9 @@ class CoordinatorNode {
       }
       if (e->status.on_grid()) {
         if (warned_on_grid_.insert(id).second)
-          fmt::print(stderr, "termes coordinator: robot {} reports a cell on the grid; it joins "
-                             "once it is back in the reservoir\n",
+          fmt::print(stderr,
+                     "termes coordinator: robot {} reports a cell on the grid; it joins "
+                     "once it is back in the reservoir\n",
                      id);
         ++it;
         continue;
@@ -373,8 +374,8 @@ class CoordinatorNode {
       seconds = std::max(seconds, timed.seconds);
       outstanding_[e.robot] = {a, e, Clock::now(), std::nullopt};
       if (!assignments_.write(dds::to_wire(a, g)))
-        throw Stop{kExitInternal, fmt::format("Fast DDS refused assignment {} of robot {}", seq,
-                                              e.robot)};
+        throw Stop{kExitInternal,
+                   fmt::format("Fast DDS refused assignment {} of robot {}", seq, e.robot)};
     }
     makespan_seconds_ += seconds;
     awaiting_ = tick;
@@ -443,9 +444,7 @@ class CoordinatorNode {
         if (r.robot == id && r.cell != kOffGrid) return true;
       return false;
     };
-    while (Clock::now() < deadline &&
-           std::any_of(lost_.begin(), lost_.end(), world_has))
-      pump();
+    while (Clock::now() < deadline && std::any_of(lost_.begin(), lost_.end(), world_has)) pump();
     std::vector<std::pair<int32_t, int32_t>> team;
     for (int32_t id : members_) {
       if (lost_.count(id)) continue;
@@ -554,8 +553,8 @@ class CoordinatorNode {
   std::set<int32_t> warned_on_grid_;
   std::set<int32_t> robots_used_;
   bool needs_resume_ = false;
-  std::map<int32_t, int32_t> cell_;   ///< per member: its cell as results report it
-  std::map<int32_t, uint64_t> seq_;   ///< per robot: last sequence number used
+  std::map<int32_t, int32_t> cell_;  ///< per member: its cell as results report it
+  std::map<int32_t, uint64_t> seq_;  ///< per robot: last sequence number used
   std::map<int32_t, robot_agent::Pose> pose_;
   int64_t operations_ = 0;
   int64_t ops_at_resume_ = 0;

@@ -35,13 +35,12 @@ namespace fs = std::filesystem;
 struct Child {
   std::string name;
   pid_t pid = -1;
-  std::string out;  ///< file its stdout goes to; empty = inherited
+  std::string out;            ///< file its stdout goes to; empty = inherited
   std::optional<int> status;  ///< exit status once reaped (128 + signal if killed)
 };
 
 /// fork + exec of `self` with `args`; the child dies with its parent.
-pid_t spawn(const std::string& self, const std::vector<std::string>& args,
-            const std::string& out) {
+pid_t spawn(const std::string& self, const std::vector<std::string>& args, const std::string& out) {
   std::vector<std::string> argv_s = {self};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -173,8 +172,7 @@ int clean_fastdds_shm() {
       _exit(127);
     }
     int ws = 0;
-    if (pid > 0 && ::waitpid(pid, &ws, 0) == pid && WIFEXITED(ws) && WEXITSTATUS(ws) == 0)
-      return 0;
+    if (pid > 0 && ::waitpid(pid, &ws, 0) == pid && WIFEXITED(ws) && WEXITSTATUS(ws) == 0) return 0;
   }
   int removed = 0;
   std::error_code ec;
@@ -190,8 +188,9 @@ int clean_fastdds_shm() {
 
 int run_launch(const LaunchOptions& o, const std::string& self) {
   if (o.robots < 1 || o.agents < 0 || o.time_scale < 0) {
-    fmt::print(stderr, "termes launch: --robots must be at least 1, --agents and --time-scale "
-                       "at least 0\n");
+    fmt::print(stderr,
+               "termes launch: --robots must be at least 1, --agents and --time-scale "
+               "at least 0\n");
     return 2;
   }
   dds::install_stop_handlers();
@@ -246,8 +245,8 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
   if (::isatty(STDOUT_FILENO)) {
     try {
       dds::route_fastdds_log_to_stderr();
-      watcher = std::make_unique<dds::Participant>(
-          dds::participant_options(o.node, "termes launch"));
+      watcher =
+          std::make_unique<dds::Participant>(dds::participant_options(o.node, "termes launch"));
       progress.emplace(watcher->reader<dds::wire::BuildProgress_>());
     } catch (const dds::DdsError& e) {
       fmt::print(stderr, "termes launch: no progress line: {}\n", e.what());
@@ -282,8 +281,7 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
   teardown(children, o.grace_seconds);
   clean_fastdds_shm();
 
-  const std::string coordinator_line =
-      line_starting(slurp(coordinator->out), "coordinator:");
+  const std::string coordinator_line = line_starting(slurp(coordinator->out), "coordinator:");
   const std::string world_line = line_starting(slurp(children.front().out), "world:");
   std::error_code ec;
   fs::remove_all(dir, ec);

@@ -65,10 +65,10 @@ class WorldNode {
   void restore(const WorldStateFile& saved) {
     if (grid_of(saved.heights).rows != model_.grid().rows ||
         grid_of(saved.heights).cols != model_.grid().cols)
-      throw InputError(options_.state_file,
-                       fmt::format("a {}x{} world; the input's workspace is {}x{}",
-                                   saved.heights.rows(), saved.heights.cols(),
-                                   model_.grid().rows, model_.grid().cols));
+      throw InputError(
+          options_.state_file,
+          fmt::format("a {}x{} world; the input's workspace is {}x{}", saved.heights.rows(),
+                      saved.heights.cols(), model_.grid().rows, model_.grid().cols));
     model_ = sim::WorldModel(saved.heights);
     tick_ = saved.tick;
     version_ = saved.version;
@@ -164,7 +164,8 @@ class WorldNode {
         continue;
       }
       if (a->tick < tick_) continue;  // settled already: a re-delivery
-      if (const auto it = settled_.find(a->robot); it != settled_.end() && a->sequence <= it->second)
+      if (const auto it = settled_.find(a->robot);
+          it != settled_.end() && a->sequence <= it->second)
         continue;
       PendingTick& p = pending_[a->tick];
       if (p.assigned.empty()) {
@@ -200,8 +201,9 @@ class WorldNode {
         refused(r.error());
         continue;
       }
-      if (const auto it = settled_.find(r->robot); it != settled_.end() && r->sequence <= it->second)
-        continue;  // a duplicate of a settled result
+      if (const auto it = settled_.find(r->robot);
+          it != settled_.end() && r->sequence <= it->second)
+        continue;                                   // a duplicate of a settled result
       results_seen_[{r->robot, r->sequence}] = *r;  // a duplicate overwrites itself
     }
   }
@@ -223,12 +225,14 @@ class WorldNode {
     for (const auto& [robot, a] : p.assigned) {
       const auto it = results_seen_.find({robot, a.sequence});
       if (it == results_seen_.end()) {
-        fmt::print(stderr, "termes world: tick {}: robot {} vanished before it reported; its "
-                           "action is not applied\n",
+        fmt::print(stderr,
+                   "termes world: tick {}: robot {} vanished before it reported; its "
+                   "action is not applied\n",
                    t, robot);
       } else if (it->second.status == dds::ActionStatus::Failed) {
-        fmt::print(stderr, "termes world: tick {}: robot {} failed assignment {}; nothing applied "
-                           "for it\n",
+        fmt::print(stderr,
+                   "termes world: tick {}: robot {} failed assignment {}; nothing applied "
+                   "for it\n",
                    t, robot, a.sequence);
       } else if (a.action) {
         events.push_back({t, robot, *a.action, a.cell, a.carry});
@@ -248,8 +252,7 @@ class WorldNode {
         if (e.action != RobotAction::Place && e.action != RobotAction::Remove) continue;
         ++version_;
         ++changes_[static_cast<size_t>(e.cell)];
-        last_change_ =
-            dds::WorldChange{e.robot, e.cell, e.action == RobotAction::Place ? 1 : -1};
+        last_change_ = dds::WorldChange{e.robot, e.cell, e.action == RobotAction::Place ? 1 : -1};
       }
     }
     for (const auto& [robot, a] : p.assigned) {

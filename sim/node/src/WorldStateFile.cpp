@@ -20,8 +20,8 @@ void save_world_state(const WorldStateFile& s, const std::string& path) {
   const Grid g = grid_of(s.heights);
   std::string out = fmt::format("{{\"format\":\"{}\",\"heights\":", kWorldStateFormat);
   append_matrix_json(out, s.heights);
-  out += fmt::format(",\"tick\":{},\"version\":{},\"rejected\":{},\"robots\":[", s.tick,
-                     s.version, s.rejected);
+  out += fmt::format(",\"tick\":{},\"version\":{},\"rejected\":{},\"robots\":[", s.tick, s.version,
+                     s.rejected);
   for (size_t i = 0; i < s.robots.size(); ++i) {
     const dds::WorldRobot& r = s.robots[i];
     out += fmt::format("{}[{},{},{},{},{}]", i ? "," : "", r.robot, r.cell < 0 ? -1 : g.row(r.cell),
@@ -30,7 +30,8 @@ void save_world_state(const WorldStateFile& s, const std::string& path) {
   out += "]";
   if (!s.changes.empty()) {
     out += ",\"changes\":[";
-    for (size_t i = 0; i < s.changes.size(); ++i) out += fmt::format("{}{}", i ? "," : "", s.changes[i]);
+    for (size_t i = 0; i < s.changes.size(); ++i)
+      out += fmt::format("{}{}", i ? "," : "", s.changes[i]);
     out += "]";
   }
   out += "}\n";
@@ -79,7 +80,8 @@ WorldStateFile load_world_state(const std::string& path) {
       s.rejected = static_cast<uint64_t>(json.read_int(0, INT64_MAX));
     } else if (key == "changes") {
       json.begin_array();
-      while (json.next_item()) s.changes.push_back(static_cast<uint32_t>(json.read_int(0, UINT32_MAX)));
+      while (json.next_item())
+        s.changes.push_back(static_cast<uint32_t>(json.read_int(0, UINT32_MAX)));
     } else if (key == "robots") {
       json.begin_array();
       while (json.next_item()) {

@@ -83,10 +83,10 @@ struct WorldSnapshot {
   uint64_t version = 0;  ///< one more per block placed or removed; 0 = the start
   HeightMap heights;
   std::optional<WorldChange> last_change;  ///< absent at version 0
-  int64_t tick = 0;       ///< the next tick the world expects to settle
-  uint64_t rejected = 0;  ///< ticks refused because an action in them broke a rule
-  int32_t pending = 0;    ///< assignments seen for `tick` that are not settled yet
-  std::vector<WorldRobot> robots;  ///< by robot id, each once
+  int64_t tick = 0;                        ///< the next tick the world expects to settle
+  uint64_t rejected = 0;                   ///< ticks refused because an action in them broke a rule
+  int32_t pending = 0;                     ///< assignments seen for `tick` that are not settled yet
+  std::vector<WorldRobot> robots;          ///< by robot id, each once
   /// Blocks placed or removed per cell since version 0, row-major; empty
   /// if not counted.
   std::vector<uint32_t> changes;

@@ -36,8 +36,8 @@ class RobotRoster {
   /// A robot that appeared or was lost in one update().
   struct Change {
     int32_t robot = 0;
-    bool appeared = false;  ///< false: lost
-    std::string why;        ///< for a loss: "liveliness", "disposed", "no writers" or "silent"
+    bool appeared = false;      ///< false: lost
+    std::string why;            ///< for a loss: "liveliness", "disposed", "no writers" or "silent"
     double silent_seconds = 0;  ///< how long before the loss it was last heard
   };
 

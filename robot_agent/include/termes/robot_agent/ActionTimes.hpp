@@ -10,12 +10,12 @@ namespace termes::robot_agent {
 /// How long each physical step of a TERMES robot takes, in seconds. The
 /// defaults are the TERMES robots' figures (issue 5).
 struct ActionTimes {
-  double move = 7.6;        ///< one cell forward on the level
-  double climb_up = 19.0;   ///< one cell forward and one block up
-  double climb_down = 10.9; ///< one cell forward and one block down
-  double turn = 6.4;        ///< a quarter turn on the spot
-  double pick_up = 5.6;     ///< take the block in front (or from the reservoir)
-  double place = 21.6;      ///< put the carried block down in front
+  double move = 7.6;         ///< one cell forward on the level
+  double climb_up = 19.0;    ///< one cell forward and one block up
+  double climb_down = 10.9;  ///< one cell forward and one block down
+  double turn = 6.4;         ///< a quarter turn on the spot
+  double pick_up = 5.6;      ///< take the block in front (or from the reservoir)
+  double place = 21.6;       ///< put the carried block down in front
 };
 
 /// Where a robot faces. North is row - 1, east is column + 1.

@@ -11,8 +11,8 @@ namespace termes::coordinator_node {
 
 /// Settings of termes coordinator.
 struct CoordinatorNodeOptions {
-  std::string input;         ///< a structure file or a termes-plan/1 file
-  std::string tree = "rmst"; ///< tree strategy for a structure (as termes sim)
+  std::string input;          ///< a structure file or a termes-plan/1 file
+  std::string tree = "rmst";  ///< tree strategy for a structure (as termes sim)
   planner::TaskGraphOptions tasks;
   /// Give up after this many ticks (0: 4 x the plan's one-robot ticks +
   /// 1000 after every start or resumption, as termes sim does).

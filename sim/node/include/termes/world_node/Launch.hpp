@@ -11,12 +11,12 @@ namespace termes::world_node {
 struct LaunchOptions {
   std::string input;
   int32_t robots = 8;
-  int32_t agents = 0;        ///< agent processes; 0 = one per robot, at most 8
-  double time_scale = 0.001; ///< passed to the agents
-  dds::NodeOptions node;     ///< domain, profile and run bound of every child
+  int32_t agents = 0;                         ///< agent processes; 0 = one per robot, at most 8
+  double time_scale = 0.001;                  ///< passed to the agents
+  dds::NodeOptions node;                      ///< domain, profile and run bound of every child
   std::vector<std::string> coordinator_args;  ///< extra options, e.g. --tree mst
-  bool json = false;  ///< print the results as one JSON object
-  double grace_seconds = 3;  ///< between SIGTERM and SIGKILL at teardown
+  bool json = false;                          ///< print the results as one JSON object
+  double grace_seconds = 3;                   ///< between SIGTERM and SIGKILL at teardown
 };
 
 /// termes launch: a whole fleet on this host, as separate processes of
