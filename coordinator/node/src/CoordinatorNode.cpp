@@ -8,6 +8,8 @@
 #include <set>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <fmt/format.h>
 
 #include "termes/coordinator/Build.hpp"
@@ -501,14 +503,20 @@ class CoordinatorNode {
     publish_progress();
     const double wall = std::chrono::duration<double>(Clock::now() - start_wall_).count();
     const int64_t ticks = last_tick_ < 0 ? 0 : last_tick_ + 1 - first_tick_;
+    // Every thread of the process, Fast DDS's included.
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
     fmt::print(
         "coordinator: makespan_seconds={:.1f} ticks={} operations={} world_operations={} "
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
-        "rejected=0 wall_seconds={:.2f} rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} "
-        "detect_max_s={:.3f}\n",
+        "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
+        "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
-        reassigned_ + build_->stats().reassignments, detections_.size(), wall,
+        reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
+        rtt_ms_.empty() ? 0.0 : 1e3 * cpu / static_cast<double>(rtt_ms_.size()),
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()));
     std::fflush(stdout);
