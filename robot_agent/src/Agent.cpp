@@ -117,6 +117,7 @@ class AgentNode {
         refused(d.error());
         continue;
       }
+      if (d->world != 0) continue;  // another build's world
       std::lock_guard<std::mutex> lock(world_.mutex);
       world_.latest = *d;  // one writer, in order: the newest is the truth
       world_.changed.notify_all();

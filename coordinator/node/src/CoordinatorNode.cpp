@@ -127,6 +127,13 @@ class CoordinatorNode {
       admit_joiners();
       if (build_->finished()) {
         if (world_done()) return summary();
+        if (world_settled() && world_->heights != target_) {
+          const auto wrong = (world_->heights.array() != target_.array()).count();
+          throw Stop{kExitInternal,
+                     fmt::format("internal error: the build is finished, but {} cells of the "
+                                 "world differ from the target",
+                                 wrong)};
+        }
         continue;
       }
       if (build_->robots_active() == 0) continue;  // wait for robots
@@ -207,7 +214,18 @@ class CoordinatorNode {
 
   void start() {
     // The world first: it says where the build stands.
-    while (!world_ || world_->pending > 0) pump(50ms);
+    const auto asked = Clock::now();
+    bool said = false;
+    while (!world_ || world_->pending > 0) {
+      pump(50ms);
+      if (!said && Clock::now() - asked > 2s) {
+        said = true;
+        fmt::print(stderr, "termes coordinator: waiting for {} on domain {}\n",
+                   world_ ? "the world to settle the tick it has pending"
+                          : "a world state (is termes world running?)",
+                   options_.node.domain);
+      }
+    }
     if (grid_of(world_->heights).rows != target_.rows() ||
         grid_of(world_->heights).cols != target_.cols())
       throw Stop{kExitBadInput,
@@ -478,10 +496,11 @@ class CoordinatorNode {
     publish_progress();
   }
 
-  bool world_done() const {
-    return world_ && world_->pending == 0 && (last_tick_ < 0 || world_->tick > last_tick_) &&
-           world_->heights == target_;
+  /// The world has settled every tick published.
+  bool world_settled() const {
+    return world_ && world_->pending == 0 && (last_tick_ < 0 || world_->tick > last_tick_);
   }
+  bool world_done() const { return world_settled() && world_->heights == target_; }
 
   void publish_progress() {
     dds::BuildProgress p;

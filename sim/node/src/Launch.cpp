@@ -253,6 +253,7 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
     }
   }
   bool interrupted = false, shown = false;
+  std::optional<int> world_failed;
   const dds::RunBound bound(o.node.max_seconds > 0 ? o.node.max_seconds + 30 : 0);
   while (!reap(*coordinator)) {
     if (dds::stop_requested() || bound.expired()) {
@@ -273,6 +274,10 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
     for (Child& c : children)
       if (&c != coordinator && !c.status && reap(c))
         fmt::print(stderr, "termes launch: {} exited early (status {})\n", c.name, *c.status);
+    if (children.front().status) {  // no world, no build
+      world_failed = *children.front().status == 0 ? 3 : *children.front().status;
+      break;
+    }
     std::this_thread::sleep_for(50ms);
   }
   if (shown) fmt::print("\n");
@@ -285,7 +290,9 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
   const std::string world_line = line_starting(slurp(children.front().out), "world:");
   std::error_code ec;
   fs::remove_all(dir, ec);
-  const int status = interrupted ? 4 : coordinator->status.value_or(1);
+  const int status = interrupted    ? 4
+                     : world_failed ? *world_failed
+                                    : coordinator->status.value_or(1);
   if (o.json) {
     fmt::print("{{\"status\":{},\"coordinator\":{},\"world\":{}}}\n", status,
                key_values_json(coordinator_line), key_values_json(world_line));
