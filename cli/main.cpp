@@ -23,6 +23,7 @@
 #include "termes/planner/LowerBounds.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
+#include "termes/render/Render.hpp"
 #include "termes/sim/MakespanObjective.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
@@ -473,6 +474,24 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 40))
       ->capture_default_str();
 
+  std::string render_input, render_out;
+  int64_t render_at = -1;
+  auto* renderc = app.add_subcommand(
+      "render", "Draw a structure, a plan part-way or a schedule at a tick (SVG or PNG)");
+  renderc->add_option("input", render_input, "Structure, termes-plan/1 or termes-schedule/1 file")
+      ->required();
+  renderc
+      ->add_option("--at", render_at,
+                   "Plan: the state after this many actions; schedule: at this tick")
+      ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  renderc->add_option("-o,--output", render_out, "FILE.svg or FILE.png ('-' = SVG on stdout)")
+      ->required();
+  std::string replay_input, replay_out;
+  auto* replayc = app.add_subcommand(
+      "replay", "Write a self-contained HTML page that plays a schedule tick by tick (offline)");
+  replayc->add_option("schedule", replay_input, "termes-schedule/1 file")->required();
+  replayc->add_option("-o,--output", replay_out, "The HTML file")->required();
+
   int32_t gen_rows = 10, gen_cols = 10, gen_height = 15;
   double gen_empty = 0.5;
   uint64_t gen_seed = 1;
@@ -585,6 +604,11 @@ int main(int argc, char** argv) {
       return bench::run_scale(std::cout, bench_options, self_path(argv[0]));
     }
     if (*optimal) return run_optimal(optimal_input, optimal_out, exact_options);
+    if (*renderc)
+      return render::run_render(render_input,
+                                render_at >= 0 ? std::optional<int64_t>(render_at) : std::nullopt,
+                                render_out);
+    if (*replayc) return render::run_replay(replay_input, replay_out);
 #ifdef TERMES_WITH_DDS
     if (*worldc) return world_node::run_world(world_options);
     if (*coordc) return coordinator_node::run_coordinator(coord_options);

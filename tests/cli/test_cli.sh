@@ -210,6 +210,20 @@ expect_bad_input "sim --objective makespan with --tree" sim "$TAJ" --objective m
 expect_bad_input "sim when every robot leaves" sim "$TAJ" -k 1 --leave 0:0 -- \
   "every robot left before the build was done"
 
+# --- render and replay ---------------------------------------------------------
+run render "$TMP/taj3.json" --at 100 -o "$TMP/taj3.png"
+if [ "$rc" -eq 0 ] && [ "$(head -c 8 "$TMP/taj3.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; then
+  pass "render a schedule at a tick to PNG"
+else
+  fail "render a schedule at a tick to PNG (exit $rc: $(head -c 300 "$TMP/err"))"
+fi
+run render "$GIZA" -o "$TMP/giza.svg"
+check "render a structure to SVG" grep -q '<svg' "$TMP/giza.svg"
+run replay "$TMP/taj3.json" -o "$TMP/taj3.html"
+check "replay writes one offline HTML page" grep -q "default-src 'none'" "$TMP/taj3.html"
+expect_bad_input "render --at past the end of a schedule" render "$TMP/taj3.json" --at 99999999 -o "$TMP/x.svg" -- \
+  "taj3.json"
+
 # --- bad structure files ------------------------------------------------------
 expect_bad_input "missing structure file" plan "$TMP/no_such_file.txt" -- "$TMP/no_such_file.txt"
 printf '1 2\n3 -4\n' >"$TMP/negative.txt"
