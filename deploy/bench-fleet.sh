@@ -8,12 +8,12 @@
 #   3. failure detection: kill -9 one of 8 agent processes mid-build and
 #      time how long the coordinator takes to notice.
 #
-#   deploy/bench-fleet.sh [TERMES_BINARY] [DATA_DIR]     (DOMAIN=N to move off domain 90)
+#   deploy/bench-fleet.sh [TERMES_BINARY] [DATA_DIR]     (DOMAIN=N to move off domains 120-122)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 termes=${1:-$here/build/release/cli/termes}
 data=${2:-$here/data}
-domain=${DOMAIN:-90}
+domain=${DOMAIN:-120}
 common=(--profile loopback --max-seconds 240)
 
 echo "# 1. round trip: taj_mahal, 8 robots in 8 agent processes, --time-scale 0"

@@ -126,6 +126,14 @@ class WorldNode {
                  c.robot, c.why, c.silent_seconds);
       if (!acting(c.robot)) changed |= drop(c.robot);
     }
+    // Robots restored on the grid from a saved state that never speak up.
+    if (Clock::now() - started_ > options_.silence) {
+      for (const auto& [robot, cell] : model_.robots_on_grid()) {
+        if (roster_.find(robot) || acting(robot)) continue;
+        fmt::print(stderr, "termes world: robot {} was never heard from\n", robot);
+        changed |= drop(robot);
+      }
+    }
     return changed;
   }
 
@@ -329,6 +337,7 @@ class WorldNode {
   dds::Reader<wire::ActionResult_> results_;
   dds::Reader<wire::RobotState_> states_;
   uint64_t refused_ = 0;
+  Clock::time_point started_ = Clock::now();
 };
 
 }  // namespace
