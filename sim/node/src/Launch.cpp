@@ -207,6 +207,7 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
                                      o.node.profile};
   if (o.node.max_seconds > 0)
     common.insert(common.end(), {"--max-seconds", fmt::format("{}", o.node.max_seconds)});
+  if (!o.node.partition.empty()) common.insert(common.end(), {"--partition", o.node.partition});
   const auto with = [&](std::vector<std::string> args) {
     args.insert(args.end(), common.begin(), common.end());
     return args;
