@@ -4,7 +4,7 @@ PRESET ?= $(if $(CI),ci,release)
 JOBS   ?= $(shell nproc)
 BIN     = build/$(PRESET)/cli/termes
 
-.PHONY: deps configure build test demo bench clean format
+.PHONY: deps configure build test demo bench docs clean format
 
 deps:
 	@./deploy/install-deps.sh
@@ -22,6 +22,13 @@ demo: build
 	$(BIN) plan data/eiffel.txt --tree rmst -o build/eiffel-plan.json
 	$(BIN) check build/eiffel-plan.json
 	$(BIN) bench table2
+
+# The README's picture, regenerated from the current code: 8 robots building
+# the Giza pyramid, seen at tick 300.
+docs: build
+	@mkdir -p docs build/docs
+	$(BIN) sim data/giza.txt --robots 8 -o build/docs/giza8.json -q
+	$(BIN) render build/docs/giza8.json --at 300 -o docs/giza8-tick300.png
 
 bench: build
 	$(BIN) bench table1
