@@ -18,10 +18,19 @@ build: configure
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)
 
+# The main job on this machine: a DDS fleet of 8 simulated robots (world,
+# coordinator and agents as separate processes, loopback UDP only) builds the
+# Taj Mahal at a time-scale that takes about a minute; the schedule it issued
+# is checked, replayed and drawn.
 demo: build
-	$(BIN) plan data/eiffel.txt --tree rmst -o build/eiffel-plan.json
-	$(BIN) check build/eiffel-plan.json
-	$(BIN) bench table2
+	@mkdir -p build/demo
+	$(BIN) launch data/taj_mahal.txt --robots 8 --time-scale 0.004 --profile loopback \
+	  --schedule build/demo/taj8.json
+	$(BIN) check-schedule build/demo/taj8.json
+	$(BIN) replay build/demo/taj8.json -o build/demo/replay.html
+	$(BIN) render build/demo/taj8.json -o build/demo/taj8.png
+	@echo "replay:  file://$(CURDIR)/build/demo/replay.html"
+	@echo "picture: $(CURDIR)/build/demo/taj8.png"
 
 # The README's picture, regenerated from the current code: 8 robots building
 # the Giza pyramid, seen at tick 300.

@@ -538,6 +538,8 @@ int main(int argc, char** argv) {
                    "Give up after this many ticks (0 = 4 x the plan's ticks + 1000)")
       ->check(CLI::Range(int64_t{0}, limits::kMaxMakespan))
       ->capture_default_str();
+  coordc->add_option("--schedule", coord_options.schedule,
+                     "Write the issued events as a checked termes-schedule/1 file");
   add_node_options(coordc, coord_options.node);
 
   robot_agent::AgentOptions agent_options;
@@ -574,8 +576,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   launchc->add_flag("--json", launch_options.json, "Print the results as one JSON object");
-  std::string launch_tree;
+  std::string launch_tree, launch_schedule;
   launchc->add_option("--tree", launch_tree, "Passed to the coordinator");
+  launchc->add_option("--schedule", launch_schedule,
+                      "Passed to the coordinator: write the checked schedule here");
   add_node_options(launchc, launch_options.node);
 #endif
 
@@ -616,6 +620,11 @@ int main(int argc, char** argv) {
       return robot_agent::run_agent(agent_options, robot_agent::simulated_drivers(agent_options));
     if (*launchc) {
       if (!launch_tree.empty()) launch_options.coordinator_args = {"--tree", launch_tree};
+      if (!launch_schedule.empty()) {
+        launch_options.coordinator_args.push_back("--schedule");
+        launch_options.coordinator_args.push_back(
+            std::filesystem::absolute(launch_schedule).string());
+      }
       return world_node::run_launch(launch_options, self_path(argv[0]));
     }
 #endif

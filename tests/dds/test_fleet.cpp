@@ -17,9 +17,11 @@
 
 #include "dds/DdsTest.hpp"
 #include "dds/FleetProcess.hpp"
+#include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/dds/Node.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/sim/ScheduleChecker.hpp"
 #include "termes/world_node/WorldStateFile.hpp"
 
 namespace termes::dds::test {
@@ -58,6 +60,11 @@ class Fleet {
   NodeProcess& coordinator(const std::string& name = "coordinator") {
     return start(name, {"coordinator", input_});
   }
+  /// A coordinator that writes the schedule it issued, once checked.
+  NodeProcess& coordinator_with_schedule() {
+    return start("coordinator", {"coordinator", input_, "--schedule", schedule_path()});
+  }
+  std::string schedule_path() const { return (dir_ / "schedule.json").string(); }
   NodeProcess& agent(int32_t id, int32_t count, double time_scale) {
     return start(fmt::format("agent{}", id),
                  {"agent", "--id", std::to_string(id), "--count", std::to_string(count),
@@ -133,12 +140,18 @@ TEST(Fleet, EightAgentProcessesBuildTheTajMahal) {
   NodeProcess& world = fleet.world();
   std::vector<NodeProcess*> agents;
   for (int32_t k = 0; k < 8; ++k) agents.push_back(&fleet.agent(k, 1, 0.0002));
-  NodeProcess& coordinator = fleet.coordinator();
+  NodeProcess& coordinator = fleet.coordinator_with_schedule();
   ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
   print_summary("taj_mahal", coordinator);
   EXPECT_EQ(summary_value(coordinator.out(), "robots_used"), "8");
   EXPECT_EQ(summary_value(coordinator.out(), "operations"), std::to_string(want.operations));
   expect_built(fleet, world, want, true);
+  // What the fleet did, as one schedule: the independent checker accepts it.
+  const Schedule schedule = read_schedule(fleet.schedule_path());
+  const auto verdict = sim::check_schedule(schedule);
+  EXPECT_TRUE(verdict.ok()) << verdict.message();
+  EXPECT_EQ(verdict.operations, want.operations);
+  EXPECT_EQ(schedule.robots, 8);
 }
 
 /// The wall-clock second at which the coordinator logged robot `robot` lost.

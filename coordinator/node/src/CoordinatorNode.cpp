@@ -16,12 +16,14 @@
 #include "termes/core/InputError.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/core/PlanFile.hpp"
+#include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/dds/Convert.hpp"
 #include "termes/dds/Participant.hpp"
 #include "termes/dds/RobotRoster.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/sim/PlanChecker.hpp"
+#include "termes/sim/ScheduleChecker.hpp"
 
 namespace termes::coordinator_node {
 namespace {
@@ -385,6 +387,7 @@ class CoordinatorNode {
       const uint64_t seq = ++seq_[e.robot];
       ScheduleEvent global = e;
       global.tick = tick;
+      issued_.push_back(global);
       const dds::Assignment a = dds::Assignment::of(global, seq, n);
       const int32_t from = cell_[e.robot];
       const auto timed = robot_agent::time_action(
@@ -518,7 +521,36 @@ class CoordinatorNode {
     progress_.write(dds::to_wire(p));
   }
 
+  // The build as one schedule, judged by the independent checker before
+  // it is written. Only a build this coordinator ran from the first tick
+  // with every robot kept makes one: a lost robot vanishes mid-trip.
+  void write_schedule_file() const {
+    if (options_.schedule.empty()) return;
+    if (first_tick_ != 0 || !detections_.empty() || build_->resumptions() > 0) {
+      fmt::print(stderr,
+                 "termes coordinator: schedule not written: the build was resumed or lost a "
+                 "robot, so its events are not one schedule\n");
+      return;
+    }
+    Schedule s;
+    s.workspace = grid_of(target_);
+    if (plan_start_ != HeightMap::Zero(target_.rows(), target_.cols())) s.initial = plan_start_;
+    s.target = target_;
+    s.events = issued_;
+    std::sort(s.events.begin(), s.events.end(), [](const ScheduleEvent& a, const ScheduleEvent& b) {
+      return std::pair(a.tick, a.robot) < std::pair(b.tick, b.robot);
+    });
+    for (const ScheduleEvent& e : s.events) s.robots = std::max(s.robots, e.robot + 1);
+    s.makespan = s.events.empty() ? 0 : s.events.back().tick + 1;
+    const auto verdict = sim::check_schedule(s);
+    if (!verdict.ok())
+      throw Stop{kExitInternal, "the issued schedule is illegal: " + verdict.message()};
+    termes::write_schedule(s, options_.schedule);
+    fmt::print(stderr, "termes coordinator: wrote the checked schedule to {}\n", options_.schedule);
+  }
+
   int summary() {
+    write_schedule_file();
     publish_progress();
     const double wall = std::chrono::duration<double>(Clock::now() - start_wall_).count();
     const int64_t ticks = last_tick_ < 0 ? 0 : last_tick_ + 1 - first_tick_;
@@ -587,6 +619,7 @@ class CoordinatorNode {
   int64_t ops_at_resume_ = 0;
   int64_t reassigned_ = 0;
   int64_t first_tick_ = -1, last_tick_ = -1;
+  std::vector<ScheduleEvent> issued_;  ///< every event assigned, with world ticks
   double makespan_seconds_ = 0;
   std::vector<double> rtt_ms_;
   std::vector<double> detections_;

@@ -24,6 +24,10 @@ struct CoordinatorNodeOptions {
   std::chrono::milliseconds silence{3000};
   /// The timing model behind the summary's makespan_seconds.
   robot_agent::ActionTimes times;
+  /// If set, the events it issued are written here as termes-schedule/1,
+  /// after the schedule checker has passed them, when the whole build ran
+  /// under this coordinator with no robot lost.
+  std::string schedule;
 };
 
 /// termes coordinator: plans the input (or checks the given plan), waits
