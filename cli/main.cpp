@@ -1,9 +1,13 @@
 // termes: the command line. Each subcommand is a thin shell over the
 // libraries; every plan is checked before it is written unless --no-check.
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include <unistd.h>
 
@@ -15,6 +19,7 @@
 #include "termes/core/InputError.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/core/PlanFile.hpp"
+#include "termes/core/Progress.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
@@ -48,6 +53,32 @@ using namespace termes;
 constexpr int kExitViolation = 1;
 constexpr int kExitBadInput = 2;
 
+// Prints a summary given as "key=value key=value ...": as it is, or with
+// --json as one JSON object (numbers bare, everything else quoted), so
+// scripts need no parsing of their own.
+void print_summary(std::ostream& out, const std::string& line, bool json) {
+  if (!json) {
+    out << line << '\n';
+    return;
+  }
+  std::string obj = "{";
+  size_t pos = 0;
+  while (pos < line.size()) {
+    const size_t end = std::min(line.find(' ', pos), line.size());
+    const std::string item = line.substr(pos, end - pos);
+    pos = end + 1;
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    char* stop = nullptr;
+    const double number = std::strtod(value.c_str(), &stop);
+    const bool bare = !value.empty() && *stop == '\0' && std::isfinite(number);
+    obj += fmt::format("{}\"{}\":{}", obj.size() > 1 ? "," : "", key,
+                       bare ? value : "\"" + value + "\"");
+  }
+  out << obj << "}\n";
+}
+
 std::string tree_names() {
   std::string s;
   for (auto k : planner::all_tree_kinds())
@@ -68,6 +99,7 @@ struct PlanArgs {
   std::string output;
   bool no_check = false;
   bool quiet = false;
+  bool json = false;
   std::string from;
   bool reuse = false;
   int64_t reservoir = -1;
@@ -86,9 +118,35 @@ int run_plan(const PlanArgs& args) {
       args.inner == "paper" ? planner::InnerLoop::Paper : planner::InnerLoop::PhaseOffsets;
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlanReport report;
+  // A searched tree takes its whole time limit: show how much is left.
+  std::atomic<bool> planning{true};
+  std::thread ticker;
+  if (*kind == planner::TreeKind::Search && !args.quiet && options.search.iterations == 0 &&
+      options.search.time_limit_seconds >= 1) {
+    ticker = std::thread([&planning, limit = options.search.time_limit_seconds] {
+      ProgressLine line("searching trees");
+      const auto start = std::chrono::steady_clock::now();
+      while (planning) {
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        line.update(std::min(1.0, t / limit));
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    });
+  }
+  struct JoinTicker {
+    std::atomic<bool>& flag;
+    std::thread& thread;
+    ~JoinTicker() {
+      flag = false;
+      if (thread.joinable()) thread.join();
+    }
+  } join_ticker{planning, ticker};
   Plan plan = args.from.empty()
                   ? planner::make_plan(input, options, &report)
                   : planner::plan_reconfiguration(read_structure(args.from), input, options);
+  planning = false;
+  if (ticker.joinable()) ticker.join();
   std::string reuse_line;
   if (args.reuse) {
     const auto before = planner::travel_stats(plan);
@@ -125,11 +183,12 @@ int run_plan(const PlanArgs& args) {
                                                               static_cast<double>(plan.lower_bound))
                                   : (plan.operations() ? "inf" : "1.000");
     auto& out = args.output == "-" ? std::cerr : std::cout;
-    fmt::print(out,
-               "tree={} operations={} adds={} removes={} lower_bound={} ratio={} "
-               "time_ms={:.3f} checked={}\n",
-               plan.tree, plan.operations(), plan.adds(), plan.removes(), plan.lower_bound, ratio,
-               ms, checked);
+    print_summary(out,
+                  fmt::format("tree={} operations={} adds={} removes={} lower_bound={} ratio={} "
+                              "time_ms={:.3f} checked={}",
+                              plan.tree, plan.operations(), plan.adds(), plan.removes(),
+                              plan.lower_bound, ratio, ms, checked),
+                  args.json);
     out << reuse_line;
     if (report.search)
       fmt::print(
@@ -209,6 +268,7 @@ struct SimArgs {
   std::string output;
   bool no_check = false;
   bool quiet = false;
+  bool json = false;
   std::vector<std::string> leave;
   std::vector<int64_t> join;
   std::vector<int64_t> restart;
@@ -313,16 +373,18 @@ int run_sim(SimArgs args, bool tree_given) {
     return b ? fmt::format("{:.3f}", static_cast<double>(a) / static_cast<double>(b))
              : std::string("inf");
   };
-  fmt::print(out,
-             "robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
-             "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
-             "reassignments={} resumptions={} quiet_waits={} coordinator_ms_per_tick={:.4f} "
-             "checked={}\n",
-             res.schedule.robots, plan.tree, res.operations, res.schedule.makespan, res.lower_bound,
-             ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
-             ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
-             res.critical_path_ticks, res.stats.reassignments, res.resumptions,
-             res.stats.quiet_waits, res.mean_tick_seconds * 1e3, checked);
+  print_summary(
+      out,
+      fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
+                  "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
+                  "reassignments={} resumptions={} quiet_waits={} coordinator_ms_per_tick={:.4f} "
+                  "checked={}",
+                  res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
+                  res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
+                  ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
+                  res.critical_path_ticks, res.stats.reassignments, res.resumptions,
+                  res.stats.quiet_waits, res.mean_tick_seconds * 1e3, checked),
+      args.json);
   return 0;
 }
 
@@ -362,6 +424,7 @@ int main(int argc, char** argv) {
   plan->add_flag("--no-check", plan_args.no_check,
                  "Skip the independent plan checker (for huge runs)");
   plan->add_flag("-q,--quiet", plan_args.quiet, "Do not print the summary line");
+  plan->add_flag("--json", plan_args.json, "Print the summary as one JSON object");
   plan->add_option("--inner", plan_args.inner,
                    "Inner loop: offsets (phase offsets) or paper (Algorithm 3)")
       ->check(CLI::IsMember({"offsets", "paper"}))
@@ -432,6 +495,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
   simc->add_flag("--no-check", sim_args.no_check, "Skip the independent schedule checker");
   simc->add_flag("-q,--quiet", sim_args.quiet, "Do not print the summary line");
+  simc->add_flag("--json", sim_args.json, "Print the summary as one JSON object");
   simc->add_option("--time-limit", sim_args.planner.search.time_limit_seconds,
                    "search tree: wall-clock budget in seconds")
       ->check(CLI::Range(0.0, 86400.0))

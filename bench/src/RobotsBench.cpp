@@ -10,6 +10,7 @@
 #include <fmt/ostream.h>
 
 #include "termes/bench/PaperTables.hpp"
+#include "termes/core/Progress.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
@@ -72,13 +73,22 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "| Instance | ops | plan ticks | K | makespan | LB | makespan/LB | speed-up | "
              "efficiency | ms/tick mean | ms/planning tick median | legal |\n");
   fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
-  for (const Instance& inst : instances(options)) {
+  // The progress line counts simulations: every team on every instance, the
+  // tree choices and the task sizes.
+  const std::vector<Instance> all = instances(options);
+  const double total = static_cast<double>(all.size() * kTeams.size() + 5 + 5);
+  double done = 0;
+  ProgressLine progress("bench robots");
+  for (const Instance& inst : all) {
     const Plan plan = planner::make_plan(inst.input);
     if (options.check && !sim::check_plan(plan).ok()) ++illegal;
     int64_t solo = 0;
     if (inst.table2) ++table2_models;
     for (int32_t k : kTeams) {
+      progress.update(done / total, fmt::format("{} with {} robots", inst.name, k));
       const Run r = run(plan, {.robots = k}, options);
+      ++done;
+      progress.done();
       const auto& res = r.result;
       illegal += r.legal ? 0 : 1;
       const int64_t m = res.schedule.makespan;
@@ -116,12 +126,15 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   fmt::print(
       out, "| Instance | rmst ops | rmst makespan | best tree | its ops | its makespan | gain |\n");
   fmt::print(out, "|---|---:|---:|---|---:|---:|---:|\n");
-  for (const Instance& inst : instances(options)) {
+  for (const Instance& inst : all) {
     if (!inst.table2) continue;
+    progress.update(done / total, fmt::format("choosing a tree for {}", inst.name));
     std::vector<sim::TreeTrial> trials;
     planner::PlannerOptions base;
     base.search.time_limit_seconds = options.search_seconds;
     const Plan best = sim::plan_for_makespan(inst.input, base, {.robots = 8}, &trials);
+    ++done;
+    progress.done();
     const auto rmst = std::find_if(trials.begin(), trials.end(),
                                    [](const sim::TreeTrial& t) { return t.tree == "rmst"; });
     const auto chosen = std::find_if(trials.begin(), trials.end(),
@@ -144,7 +157,10 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
     for (int32_t size : {1, 2, 4, 8, 16}) {
       sim::SimOptions opts{.robots = 8};
       opts.tasks.max_trips_per_task = size;
+      progress.update(done / total, fmt::format("disney_hall, {} trips per task", size));
       const Run r = run(plan, opts, options);
+      ++done;
+      progress.done();
       illegal += r.legal ? 0 : 1;
       const auto& res = r.result;
       fmt::print(out, "| {} | {} | {} | {} | {:.2f} |\n", size, res.tasks, res.edges,

@@ -210,6 +210,14 @@ expect_bad_input "sim --objective makespan with --tree" sim "$TAJ" --objective m
 expect_bad_input "sim when every robot leaves" sim "$TAJ" -k 1 --leave 0:0 -- \
   "every robot left before the build was done"
 
+# --- summaries for scripts ---------------------------------------------------
+run plan "$GIZA" --json
+check "plan --json prints one JSON object" grep -qx '{"tree":"rmst","operations":680,"adds":680,"removes":0,"lower_bound":680,"ratio":1.000,"time_ms":[0-9.]*,"checked":"yes"}' "$TMP/out"
+run plan "$GIZA" --tree search --time-limit 1
+check "no progress line when stderr is not a terminal" [ ! -s "$TMP/err" ]
+run sim "$TAJ" -k 2 --json
+check "sim --json prints one JSON object" grep -q '^{"robots":2,"tree":"rmst","operations":278,"makespan":[0-9]*,' "$TMP/out"
+
 # --- render and replay ---------------------------------------------------------
 run render "$TMP/taj3.json" --at 100 -o "$TMP/taj3.png"
 if [ "$rc" -eq 0 ] && [ "$(head -c 8 "$TMP/taj3.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; then
