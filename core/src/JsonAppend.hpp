@@ -3,9 +3,12 @@
 // shares, so plan and schedule files spell numbers and cells the same way.
 #include <charconv>
 #include <cstdint>
+#include <fstream>
+#include <iostream>
 #include <string>
 
 #include "termes/core/HeightMap.hpp"
+#include "termes/core/InputError.hpp"
 
 namespace termes::detail {
 
@@ -23,6 +26,21 @@ inline void append_cell(std::string& out, const Grid& g, int32_t cell) {
   out += ',';
   append_int(out, g.col(cell));
   out += ']';
+}
+
+/// Runs `emit(stream)` into the file at `path`, or standard output for "-";
+/// an InputError names the file if it cannot be opened or written.
+template <class Emit>
+void write_to_path(const std::string& path, Emit&& emit) {
+  if (path == "-") {
+    emit(std::cout);
+    std::cout.flush();
+    return;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path, "cannot open for writing");
+  emit(out);
+  if (!out.flush()) throw InputError(path, "write failed");
 }
 
 }  // namespace termes::detail

@@ -122,15 +122,7 @@ std::string format_plan(const Plan& plan) {
 }
 
 void write_plan(const Plan& plan, const std::string& path) {
-  if (path == "-") {
-    emit_plan(plan, std::cout);
-    std::cout.flush();
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "cannot open for writing");
-  emit_plan(plan, out);
-  if (!out.flush()) throw InputError(path, "write failed");
+  detail::write_to_path(path, [&](std::ostream& out) { emit_plan(plan, out); });
 }
 
 HeightMap read_matrix_json(JsonCursor& json) {

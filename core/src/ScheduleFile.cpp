@@ -93,15 +93,7 @@ std::string format_schedule(const Schedule& schedule) {
 }
 
 void write_schedule(const Schedule& schedule, const std::string& path) {
-  if (path == "-") {
-    emit_schedule(schedule, std::cout);
-    std::cout.flush();
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "cannot open for writing");
-  emit_schedule(schedule, out);
-  if (!out.flush()) throw InputError(path, "write failed");
+  detail::write_to_path(path, [&](std::ostream& out) { emit_schedule(schedule, out); });
 }
 
 Schedule parse_schedule(std::string_view text, const std::string& source) {
