@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "Markup.hpp"
 #include "ReplayPage.hpp"
 #include "termes/core/InputError.hpp"
 #include "termes/core/ScheduleFile.hpp"
@@ -9,22 +10,6 @@
 namespace termes::render {
 
 namespace {
-
-std::string html_escape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
 
 // Replaces every `marker` in `page` with `value`.
 void fill_in(std::string& page, std::string_view marker, std::string_view value) {
@@ -45,7 +30,7 @@ std::string replay_html(const Schedule& schedule, std::string_view title) {
         name, fmt::format("{}x{} cells is too large to replay in a page (limit {})",
                           schedule.workspace.rows, schedule.workspace.cols, kMaxReplayCells));
   std::string page(kReplayPage, kReplayPage_size);
-  fill_in(page, "@TITLE@", html_escape(title));
+  fill_in(page, "@TITLE@", detail::markup_escape(title));
   // The JSON holds numbers and action names only, so it cannot close the
   // script element; escaping '<' keeps that true whatever it holds.
   std::string json = format_schedule(schedule);

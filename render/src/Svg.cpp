@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "Markup.hpp"
 #include "termes/core/InputError.hpp"
 
 namespace termes::render {
@@ -39,21 +40,6 @@ std::string num(double v) {
   double r = std::round(v * 100) / 100;
   if (r == 0) r = 0;
   return fmt::format("{}", r);
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
 }
 
 struct Rgb {
@@ -229,7 +215,7 @@ class SvgWriter {
         rows_, cols_, s_.step, s_.steps);
     put("<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n");
     put("<text class=\"title\" x=\"{}\" y=\"{}\" font-size=\"15\" fill=\"#222\">{}</text>\n",
-        num(kMargin), num(kMargin + 16), xml_escape(title_));
+        num(kMargin), num(kMargin + 16), detail::markup_escape(title_));
   }
 
   void polygon(const char* cls, const char* fill, std::initializer_list<Pt> pts) {
@@ -506,7 +492,7 @@ class SvgWriter {
       fmt::format_to(std::back_inserter(out_), fmt::runtime(item.swatch), num(x), num(y),
                      num(x + 7), num(y + 7), num(x + 14), num(y + 14));
       put("<text x=\"{}\" y=\"{}\" font-size=\"12\" fill=\"#333\">{}</text></g>\n", num(x + 20),
-          num(y + 11.5), xml_escape(item.label));
+          num(y + 11.5), detail::markup_escape(item.label));
     }
     out_ += "</g>\n";
   }
