@@ -17,6 +17,7 @@ add_executable(termes_tests
   test_schedule_file.cpp
   test_task_graph.cpp
   test_coordinator.cpp
+  test_world_model.cpp
   test_schedule_checker.cpp)
 target_link_libraries(termes_tests PRIVATE termes::planner termes::sim termes::simulator GTest::gtest GTest::gmock GTest::gtest_main
   fmt::fmt termes_warnings)

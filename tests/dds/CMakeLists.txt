@@ -11,8 +11,7 @@ add_executable(termes_dds_tests
   test_action_times.cpp
   test_convert.cpp
   test_topics.cpp
-  test_transport.cpp
-  test_world_model.cpp)
+  test_transport.cpp)
 target_link_libraries(termes_dds_tests PRIVATE termes::dds termes::sim termes::robot_agent GTest::gtest GTest::gmock GTest::gtest_main fmt::fmt
   termes_warnings)
 target_include_directories(termes_dds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
