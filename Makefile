@@ -4,7 +4,7 @@ PRESET ?= $(if $(CI),ci,release)
 JOBS   ?= $(shell nproc)
 BIN     = build/$(PRESET)/cli/termes
 
-.PHONY: deps configure build test demo bench docs clean format
+.PHONY: deps configure build test test-asan demo bench docs clean format
 
 deps:
 	@./deploy/install-deps.sh
@@ -22,6 +22,17 @@ test: build
 # coordinator and agents as separate processes, loopback UDP only) builds the
 # Taj Mahal at a time-scale that takes about a minute; the schedule it issued
 # is checked, replayed and drawn.
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer
+# (issue 7). Leaks in Fast DDS and fontconfig, which are not ours, are
+# suppressed by name in deploy/sanitizers/lsan.supp; the test preset turns
+# off new-delete-type-mismatch, which only Fast DDS's own code trips. Not in
+# .ci/run yet: one fleet test still crashes inside Fast DDS under ASan (see
+# issue 7's note).
+test-asan: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS)
+	LSAN_OPTIONS=suppressions=$(CURDIR)/deploy/sanitizers/lsan.supp ctest --preset asan -j $(JOBS)
+
 demo: build
 	@mkdir -p build/demo
 	$(BIN) launch data/taj_mahal.txt --robots 8 --time-scale 0.004 --profile loopback \
