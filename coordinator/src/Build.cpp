@@ -57,13 +57,7 @@ Plan Build::rest_of_work(const HeightMap& heights) const {
 
 void Build::resume(const HeightMap& heights,
                    const std::vector<std::pair<int32_t, int32_t>>& robots) {
-  const CoordinatorStats s = core_->stats();
-  past_.trips += s.trips;
-  past_.quiet_waits += s.quiet_waits;
-  past_.expansions += s.expansions;
-  past_.reassignments += s.reassignments;
-  past_.idle_ticks += s.idle_ticks;
-  past_.evacuations += s.evacuations;
+  past_ += core_->stats();
   offset_ = now();
   ++resumptions_;
   current_ = std::make_unique<Plan>(rest_of_work(heights));
@@ -84,12 +78,7 @@ std::vector<ScheduleEvent> Build::step() {
 
 CoordinatorStats Build::stats() const {
   CoordinatorStats s = core_->stats();
-  s.trips += past_.trips;
-  s.quiet_waits += past_.quiet_waits;
-  s.expansions += past_.expansions;
-  s.reassignments += past_.reassignments;
-  s.idle_ticks += past_.idle_ticks;
-  s.evacuations += past_.evacuations;
+  s += past_;
   return s;
 }
 

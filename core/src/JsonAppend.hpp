@@ -28,6 +28,28 @@ inline void append_cell(std::string& out, const Grid& g, int32_t cell) {
   out += ']';
 }
 
+/// Text built in memory and handed to a stream in chunks of about 1 MiB, so
+/// writing a file of millions of lines never holds all of it at once.
+class ChunkedText {
+ public:
+  explicit ChunkedText(std::ostream& sink) : sink_(sink) { text_.reserve(kChunk + 4096); }
+  std::string& text() { return text_; }
+  /// Hands the text over once it has grown past a chunk.
+  void flush_if_full() {
+    if (text_.size() >= kChunk) finish();
+  }
+  /// Hands over whatever is left.
+  void finish() {
+    sink_.write(text_.data(), static_cast<std::streamsize>(text_.size()));
+    text_.clear();
+  }
+
+ private:
+  static constexpr size_t kChunk = size_t{1} << 20;
+  std::ostream& sink_;
+  std::string text_;
+};
+
 /// Runs `emit(stream)` into the file at `path`, or standard output for "-";
 /// an InputError names the file if it cannot be opened or written.
 template <class Emit>

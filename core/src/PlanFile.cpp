@@ -38,15 +38,10 @@ namespace {
 // Streams a plan through a bounded buffer, so writing a 13M-action plan
 // never holds the whole JSON text in memory.
 void emit_plan(const Plan& plan, std::ostream& sink) {
-  constexpr size_t kFlushAt = size_t{1} << 20;
   const Grid& g = plan.workspace;
-  std::string out;
-  out.reserve(kFlushAt + 4096);
-  auto flush_if_full = [&] {
-    if (out.size() < kFlushAt) return;
-    sink.write(out.data(), static_cast<std::streamsize>(out.size()));
-    out.clear();
-  };
+  detail::ChunkedText chunks(sink);
+  std::string& out = chunks.text();
+  auto flush_if_full = [&] { chunks.flush_if_full(); };
   out += R"({"format":")";
   out += kPlanFormat;
   out += R"(","tree":")";
@@ -110,7 +105,7 @@ void emit_plan(const Plan& plan, std::ostream& sink) {
   out += ",\"lower_bound\":";
   append_int(out, plan.lower_bound);
   out += "}}\n";
-  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
+  chunks.finish();
 }
 
 }  // namespace

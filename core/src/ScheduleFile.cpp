@@ -23,15 +23,10 @@ namespace {
 // Streams a schedule through a bounded buffer, one event per line, so that
 // writing millions of events never holds the whole JSON text in memory.
 void emit_schedule(const Schedule& s, std::ostream& sink) {
-  constexpr size_t kFlushAt = size_t{1} << 20;
   const Grid& g = s.workspace;
-  std::string out;
-  out.reserve(kFlushAt + 4096);
-  auto flush_if_full = [&] {
-    if (out.size() < kFlushAt) return;
-    sink.write(out.data(), static_cast<std::streamsize>(out.size()));
-    out.clear();
-  };
+  detail::ChunkedText chunks(sink);
+  std::string& out = chunks.text();
+  auto flush_if_full = [&] { chunks.flush_if_full(); };
   out += R"({"format":")";
   out += kScheduleFormat;
   out += R"(","workspace":{"rows":)";
@@ -72,7 +67,7 @@ void emit_schedule(const Schedule& s, std::ostream& sink) {
     flush_if_full();
   }
   out += "]}\n";
-  sink.write(out.data(), static_cast<std::streamsize>(out.size()));
+  chunks.finish();
 }
 
 // The shape of each action's event, for arity errors.

@@ -28,7 +28,17 @@ struct CoordinatorStats {
   int64_t expansions = 0;
   int64_t reassignments = 0;  ///< unfinished tasks returned to the ready set by a departure
   int64_t evacuations = 0;    ///< robots found on the grid and taken off it
-  int64_t idle_ticks = 0;     ///< robot-ticks in the reservoir with no ready task to take
+
+  CoordinatorStats& operator+=(const CoordinatorStats& o) {
+    trips += o.trips;
+    quiet_waits += o.quiet_waits;
+    expansions += o.expansions;
+    reassignments += o.reassignments;
+    idle_ticks += o.idle_ticks;
+    evacuations += o.evacuations;
+    return *this;
+  }
+  int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
 };
 
 /// The coordinator core, free of middleware: list scheduling of the task
