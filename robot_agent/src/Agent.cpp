@@ -73,7 +73,10 @@ class AgentNode {
     }
   }
 
-  ~AgentNode() { stop_threads(); }
+  ~AgentNode() {
+    stop_threads();
+    participant_.close();  // before the listener members die
+  }
 
   int run() {
     const dds::RunBound bound(options_.node.max_seconds);

@@ -110,6 +110,9 @@ class CoordinatorNode {
         worlds_(participant_.reader<wire::WorldState_>(&world_events_)),
         results_(participant_.reader<wire::ActionResult_>(&result_events_)),
         states_(participant_.reader<wire::RobotState_>(&state_events_)) {}
+  ~CoordinatorNode() { participant_.close(); }  // before the listener members die
+  CoordinatorNode(const CoordinatorNode&) = delete;
+  CoordinatorNode& operator=(const CoordinatorNode&) = delete;
 
   int run() {
     bound_.emplace(options_.node.max_seconds);

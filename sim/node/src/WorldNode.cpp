@@ -84,6 +84,10 @@ class WorldNode {
                options_.state_file, tick_, version_);
   }
 
+  ~WorldNode() { participant_.close(); }  // before the listener members die
+  WorldNode(const WorldNode&) = delete;
+  WorldNode& operator=(const WorldNode&) = delete;
+
   int run() {
     const dds::RunBound bound(options_.node.max_seconds);
     publish();

@@ -96,6 +96,11 @@ class Participant {
   fdds::Topic& topic(Topic topic) const { return *topics_[static_cast<size_t>(topic)]; }
   const ParticipantOptions& options() const { return options_; }
 
+  /// Deletes every entity now. A node calls this first in its destructor:
+  /// its listener members die before this participant member does, and a
+  /// Fast DDS thread must not call a destroyed listener in between.
+  void close() { teardown(); }
+
  private:
   void teardown();
 
