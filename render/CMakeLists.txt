@@ -15,14 +15,26 @@ add_custom_command(
   DEPENDS ${TERMES_REPLAY_PAGE} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
   COMMENT "Embedding the replay page"
   VERBATIM)
+# The grid view script, shared by the replay page and the live dashboard.
+set(TERMES_GRID_VIEW_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/src/grid_view.js)
+set(TERMES_GRID_VIEW_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/GridViewScript.hpp)
+add_custom_command(
+  OUTPUT ${TERMES_GRID_VIEW_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${TERMES_GRID_VIEW_SCRIPT} -DOUTPUT=${TERMES_GRID_VIEW_HEADER}
+          -DNAME=kGridViewScript -P ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
+  DEPENDS ${TERMES_GRID_VIEW_SCRIPT} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
+  COMMENT "Embedding the grid view script"
+  VERBATIM)
 
 add_library(termes_render
+  src/Chart.cpp
   src/Commands.cpp
   src/Png.cpp
   src/Replay.cpp
   src/Scene.cpp
   src/Svg.cpp
-  ${TERMES_REPLAY_HEADER})
+  ${TERMES_REPLAY_HEADER}
+  ${TERMES_GRID_VIEW_HEADER})
 add_library(termes::render ALIAS termes_render)
 target_include_directories(termes_render PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

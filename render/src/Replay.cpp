@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include "GridViewScript.hpp"
 #include "Markup.hpp"
 #include "ReplayPage.hpp"
 #include "termes/core/InputError.hpp"
 #include "termes/core/ScheduleFile.hpp"
+#include "termes/render/GridView.hpp"
 
 namespace termes::render {
 
@@ -20,6 +22,8 @@ void fill_in(std::string& page, std::string_view marker, std::string_view value)
 
 }  // namespace
 
+std::string_view grid_view_script() { return {kGridViewScript, kGridViewScript_size}; }
+
 std::string replay_html(const Schedule& schedule, std::string_view title) {
   const std::string name(title);
   if (static_cast<int64_t>(schedule.events.size()) > kMaxReplayEvents)
@@ -30,6 +34,9 @@ std::string replay_html(const Schedule& schedule, std::string_view title) {
         name, fmt::format("{}x{} cells is too large to replay in a page (limit {})",
                           schedule.workspace.rows, schedule.workspace.cols, kMaxReplayCells));
   std::string page(kReplayPage, kReplayPage_size);
+  // Our own script first, so that nothing filled in later can be taken
+  // for its marker.
+  fill_in(page, "@GRID_VIEW_JS@", grid_view_script());
   fill_in(page, "@TITLE@", detail::markup_escape(title));
   // The JSON holds numbers and action names only, so it cannot close the
   // script element; escaping '<' keeps that true whatever it holds.
