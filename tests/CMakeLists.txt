@@ -36,3 +36,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+# The live dashboard: its server with no DDS, the page in Chromium, a fleet serving it.
+add_subdirectory(dashboard)
