@@ -14,6 +14,7 @@ option(TERMES_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(TERMES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TERMES_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(TERMES_WITH_DDS "Build the Fast DDS fleet: idl types, coordinator and agent nodes" ON)
+option(TERMES_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; the fuzz preset)" OFF)
 
 add_library(termes_warnings INTERFACE)
 target_compile_options(termes_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -46,4 +47,9 @@ add_subdirectory(cli)
 if(TERMES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The fuzz targets: libFuzzer binaries with TERMES_FUZZ, else replay tests
+# of their seeds and regressions in the ordinary suite.
+if(TERMES_FUZZ OR TERMES_BUILD_TESTS)
+  add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,74 @@
+#pragma once
+// What the DDS fuzz target and its seed generator share: the layout of an
+// input (one byte naming the message type, then the serialized payload
+// exactly as it travels: encapsulation header and CDR), and the build the
+// coordinator part of the target drives.
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "termes/core/Plan.hpp"
+#include "termes/core/StructureFile.hpp"
+#include "termes/msg/ActionResultPubSubTypes.h"
+#include "termes/msg/AssignmentPubSubTypes.h"
+#include "termes/msg/BuildProgressPubSubTypes.h"
+#include "termes/msg/RobotStatePubSubTypes.h"
+#include "termes/msg/WorldStatePubSubTypes.h"
+#include "termes/planner/Planner.hpp"
+
+namespace termes::fuzz {
+
+/// The first byte of an input, modulo 5.
+enum class WireKind : uint8_t { RobotState, Assignment, ActionResult, WorldState, BuildProgress };
+inline constexpr int kWireKinds = 5;
+
+/// The plan whose workspace the samples are decoded against, and which the
+/// coordinator part resumes: small, so that a resumed build takes
+/// milliseconds.
+inline const Plan& fixture_plan() {
+  static const Plan plan = planner::make_plan(parse_structure("1 2\n0 1\n", "fixture"));
+  return plan;
+}
+
+/// Serializes `sample` with its generated PubSubType, as a DataWriter does.
+template <class PubSubType, class Msg>
+std::vector<uint8_t> serialize(const Msg& sample) {
+  PubSubType type;
+  const uint32_t size = type.getSerializedSizeProvider(const_cast<Msg*>(&sample))();
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(size);
+  if (!type.serialize(const_cast<Msg*>(&sample), &payload)) return {};
+  return {payload.data, payload.data + payload.length};
+}
+
+/// Deserializes `bytes` into `sample` with its generated PubSubType, as a
+/// DataReader does: into the reader's reused sample, whose fields a
+/// truncated payload leaves partly from the last sample (Fast DDS 2.9's
+/// take ignores what deserialize returns), so the return value is only
+/// reported, not acted on.
+///
+/// Known bug, not fixed here: the generated deserialize catches only
+/// NotEnoughMemoryException, so a payload whose encapsulation header is bad
+/// (a non-zero first byte, an unknown kind) throws BadParamException out of
+/// it, and Fast DDS does not catch it either: one such sample on a topic the
+/// coordinator reads ends the process. The fix belongs in the type
+/// idl/src/Participant.cpp registers (a PubSubType whose deserialize catches
+/// every eprosima::fastcdr::exception::Exception and returns false). This
+/// helper does that, so that the fuzzer explores what comes after instead
+/// of stopping at the first byte.
+template <class PubSubType, class Msg>
+bool deserialize(const uint8_t* data, size_t size, Msg& sample) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(size));
+  if (size > 0) std::memcpy(payload.data, data, size);
+  payload.length = static_cast<uint32_t>(size);
+  try {
+    return type.deserialize(&payload, &sample);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  }
+}
+
+}  // namespace termes::fuzz
