@@ -15,6 +15,8 @@ PACKAGES=(
   # termes render and replay: SVG to PNG through librsvg and cairo, a font for
   # the text, and a real browser for the replay page's tests.
   librsvg2-dev fonts-dejavu-core chromium
+  # make fuzz: libFuzzer and the sanitizer runtimes come with Debian's clang 14.
+  clang libclang-rt-14-dev
 )
 
 missing=()
