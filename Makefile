@@ -4,7 +4,7 @@ PRESET ?= $(if $(CI),ci,release)
 JOBS   ?= $(shell nproc)
 BIN     = build/$(PRESET)/cli/termes
 
-.PHONY: deps configure build test test-asan demo bench docs clean format
+.PHONY: deps configure build test test-asan fuzz demo bench docs clean format
 
 deps:
 	@./deploy/install-deps.sh
@@ -32,6 +32,14 @@ test-asan: deps
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
 	LSAN_OPTIONS=suppressions=$(CURDIR)/deploy/sanitizers/lsan.supp ctest --preset asan -j $(JOBS)
+
+# Fuzzing (issue 7): builds the libFuzzer targets (the fuzz preset, clang)
+# and runs each for FUZZ_SECONDS (default 60) on a copy of its seed corpus;
+# one line per target in build/fuzz/stats.txt, crash inputs in
+# build/fuzz/crashes/<target>/. The logic is fuzz/run.sh, which CI calls.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	./fuzz/run.sh $(FUZZ_SECONDS)
 
 demo: build
 	@mkdir -p build/demo
