@@ -1,5 +1,6 @@
 #include "termes/core/ScheduleFile.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -107,8 +108,18 @@ Schedule parse_schedule(std::string_view text, const std::string& source) {
   std::vector<PendingCell> pending_cells;
   bool robots_after_events = false;
   std::string key, sub;
+  // A field given twice would be read against the other copy's workspace
+  // or robot count (cells and ids are checked as they are read), so it is
+  // refused rather than last-one-wins.
+  std::vector<std::string> seen;
   json.begin_object();
   while (json.next_key(key)) {
+    if (key == "format" || key == "workspace" || key == "initial" || key == "target" ||
+        key == "robots" || key == "makespan" || key == "events") {
+      if (std::find(seen.begin(), seen.end(), key) != seen.end())
+        json.fail(fmt::format("\"{}\" appears twice", key));
+      seen.push_back(key);
+    }
     if (key == "format") {
       format = json.read_string();
       if (*format != kScheduleFormat)
