@@ -2,7 +2,7 @@
 # `termes bench` and the Google Benchmark executable.
 add_library(termes_bench src/PaperTables.cpp src/QualityBench.cpp src/RobotsBench.cpp)
 target_include_directories(termes_bench PUBLIC include)
-target_link_libraries(termes_bench PUBLIC termes::planner termes::sim termes::simulator PRIVATE fmt::fmt termes_warnings)
+target_link_libraries(termes_bench PUBLIC termes::planner termes::sim termes::simulator PRIVATE termes::render fmt::fmt termes_warnings)
 
 if(TERMES_BUILD_BENCH)
   find_package(benchmark REQUIRED)

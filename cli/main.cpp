@@ -517,6 +517,8 @@ int main(int argc, char** argv) {
   benchc->add_option("--instances", bench_options.instances, "quality: instances per 15x15 row")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  benchc->add_option("--plot", bench_options.plot,
+                     "table1 and robots: also draw the results to FILE.svg or FILE.png");
   bool bench_no_check = false;
   benchc->add_flag("--no-check", bench_no_check, "Do not check every plan");
 
@@ -665,6 +667,11 @@ int main(int argc, char** argv) {
     if (*simc) return run_sim(sim_args, sim_tree->count() > 0);
     if (*benchc) {
       bench_options.check = !bench_no_check;
+      if (!bench_options.plot.empty()) {
+        if (table != "table1" && table != "robots")
+          throw InputError("--plot", "only bench table1 and bench robots draw a plot");
+        render::check_picture_path(bench_options.plot);
+      }
       if (table == "table1") return bench::run_table1(std::cout, bench_options);
       if (table == "table2") return bench::run_table2(std::cout, bench_options);
       if (table == "quality") return bench::run_quality(std::cout, bench_options);

@@ -15,9 +15,12 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "termes/core/Progress.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/render/Chart.hpp"
+#include "termes/render/Svg.hpp"
 #include "termes/sim/PlanChecker.hpp"
 
 namespace termes::bench {
@@ -91,10 +94,18 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
   fmt::print(out, "|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   int illegal = 0, ordered_rows = 0, ratio_rows = 0, within_25 = 0, cells_compared = 0;
   int rmst_below_mst = 0, instances = 0;
+  render::BarChart chart{
+      .title = "Table 1: median operations per tree (10x10, heights 1..15), paper's in black",
+      .y_label = "operations",
+      .series = {"TBT", "RBR", "MST", "RMST", "RMST+offsets"},
+      .reference_name = "the paper's number"};
+  ProgressLine progress("bench table1");
   for (const PaperRow& row : kTable1) {
     std::array<std::vector<int64_t>, 4> ops;
     std::vector<int64_t> sums, offsets;
     for (int seed = 0; seed < kSeeds; ++seed) {
+      progress.update(static_cast<double>(instances) / (kTable1.size() * kSeeds),
+                      fmt::format("{}% empty, seed {}", row.empty_percent, seed));
       const HeightMap input =
           random_structure(10, 10, 15, row.empty_percent / 100.0,
                            static_cast<uint64_t>(row.empty_percent * 1000 + seed));
@@ -119,9 +130,22 @@ int run_table1(std::ostream& out, const BenchOptions& options) {
     const double ratio = static_cast<double>(med[3]) / static_cast<double>(med[1]);
     if (med[0] > med[1] && med[1] > med[2] && med[2] > med[3]) ++ordered_rows;
     if (ratio >= 0.45 && ratio <= 0.65) ++ratio_rows;
+    progress.done();
     fmt::print(out, "| {} | {} | {} ({}) | {} ({}) | {} ({}) | {} ({}) | {:.2f} | {} |\n",
                row.empty_percent, median(sums), med[0], row.ops[0], med[1], row.ops[1], med[2],
                row.ops[2], med[3], row.ops[3], ratio, median(offsets));
+    chart.categories.push_back(fmt::format("{}% empty", row.empty_percent));
+    chart.values.push_back({static_cast<double>(med[0]), static_cast<double>(med[1]),
+                            static_cast<double>(med[2]), static_cast<double>(med[3]),
+                            static_cast<double>(median(offsets))});
+    chart.references.push_back({static_cast<double>(row.ops[0]), static_cast<double>(row.ops[1]),
+                                static_cast<double>(row.ops[2]), static_cast<double>(row.ops[3]),
+                                -1.0});
+  }
+  progress.done();
+  if (!options.plot.empty()) {
+    render::write_picture(render::bar_chart_svg(chart), options.plot);
+    fmt::print(out, "plot: {}\n", options.plot);
   }
   fmt::print(out,
              "\nshape: tbt>rbr>mst>rmst in {}/9 rows; rmst/rbr in [0.45,0.65] in {}/9 rows; "
@@ -159,7 +183,10 @@ int run_table2(std::ostream& out, const BenchOptions& options) {
              "tree+offsets |\n");
   fmt::print(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   int illegal = 0;
-  for (const Model& m : models) {
+  ProgressLine progress("bench table2");
+  for (size_t i = 0; i < models.size(); ++i) {
+    const Model& m = models[i];
+    progress.update(static_cast<double>(i) / models.size(), m.name);
     const auto path = std::filesystem::path(options.data_dir) / m.file;
     const HeightMap input = read_structure(path.string());
     std::array<int64_t, 4> ops{};
@@ -179,6 +206,7 @@ int run_table2(std::ostream& out, const BenchOptions& options) {
     auto cell = [&](size_t t) {
       return m.paper[t] ? fmt::format("{} ({})", ops[t], m.paper[t]) : fmt::format("{}", ops[t]);
     };
+    progress.done();
     fmt::print(out, "| {} | {}x{} | {} | {} | {} | {} | {} | {} | {} | {} {} |\n", m.name,
                input.rows(), input.cols(), input.maxCoeff(), sum_of_heights(input), cell(0),
                cell(1), cell(2), cell(3), rmst_offsets, best, best_name);

@@ -10,6 +10,7 @@
 #include <fmt/ostream.h>
 
 #include "termes/bench/PaperTables.hpp"
+#include "termes/core/Progress.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/planner/ExactSolver.hpp"
 #include "termes/planner/LowerBounds.hpp"
@@ -59,6 +60,15 @@ double median(std::vector<double> v) {
 int run_quality(std::ostream& out, const BenchOptions& options) {
   Judge judge{options, out};
   const double T = options.search_seconds;
+  // Progress in seconds of planned search: 45 + 2 x instances searches of T
+  // seconds, about 30 s of exact solving and the 10 s scale search.
+  const double planned = (45 + 2.0 * options.instances) * T + 30 + 10;
+  double spent = 0;
+  ProgressLine progress("bench quality");
+  auto advance = [&](double seconds, const std::string& what) {
+    progress.update(spent / planned, what);
+    spent += seconds;
+  };
 
   fmt::print(
       out,
@@ -71,9 +81,11 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     for (int seed = 0; seed < 5; ++seed) {
       const HeightMap input =
           random_structure(10, 10, 15, p / 100.0, static_cast<uint64_t>(p * 1000 + seed));
+      advance(T, fmt::format("table 1, {}% empty", p));
       r.push_back(static_cast<double>(judge.rmst(input)));
       s.push_back(static_cast<double>(judge.search(input, T)));
     }
+    progress.done();
     row_ratios.push_back(median(s) / median(r));
     fmt::print(out, "| {} | {} | {} | {:.3f} |\n", p, median(r), median(s), row_ratios.back());
   }
@@ -88,6 +100,7 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     for (int i = 0; i < options.instances; ++i) {
       const HeightMap input =
           random_structure(15, 15, 15, p / 100.0, static_cast<uint64_t>(700000 + p * 1000 + i));
+      advance(T, fmt::format("15x15, {}% empty, instance {}", p, i + 1));
       ratios.push_back(static_cast<double>(judge.search(input, T)) /
                        static_cast<double>(judge.rmst(input)));
     }
@@ -97,6 +110,7 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
     for (double x : ratios) var += (x - mean) * (x - mean);
     const double sd =
         ratios.size() > 1 ? std::sqrt(var / static_cast<double>(ratios.size() - 1)) : 0.0;
+    progress.done();
     fmt::print(out, "| {} | {:.3f} | {:.3f} | {:.2f} |\n", p, mean, sd, published);
   }
   fmt::print(out, "(target: mean <= 0.85)\n\n");
@@ -109,6 +123,7 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
   for (int code = 0; code < 256; ++code) {
     HeightMap m(2, 2);
     for (int k = 0; k < 4; ++k) m.data()[k] = (code >> (2 * k)) & 3;
+    advance(20.0 / 256, "2x2 instances against the optimum");
     ++instances;
     const planner::ExactResult exact = planner::solve_optimal(m);
     if (exact.status != planner::ExactStatus::Optimal) continue;
@@ -148,6 +163,7 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
   // tree that reaches it? If not, no tree found by any of our searches can.
   int rescued = 0;
   for (const HeightMap& m : gaps) {
+    advance(10.0 / static_cast<double>(gaps.size()), "longer searches where search missed");
     const int64_t opt = planner::solve_optimal(m).operations;
     for (uint64_t seed = 1; seed <= 4; ++seed) {
       planner::PlannerOptions o{.tree = TreeKind::Search};
@@ -165,14 +181,17 @@ int run_quality(std::ostream& out, const BenchOptions& options) {
              "we found does\n\n",
              gaps.size(), rescued, gaps.size() - static_cast<size_t>(rescued));
 
+  progress.done();
   fmt::print(out, "4. Scale: 100x100, H15, 50% empty, search 10 s vs rmst:\n");
   {
+    advance(10, "100x100 search");
     const HeightMap input = random_structure(100, 100, 15, 0.5, 4242);
     const int64_t r = judge.rmst(input);
     const auto t0 = std::chrono::steady_clock::now();
     const int64_t s = judge.search(input, 10.0);
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.done();
     fmt::print(out, "rmst {} -> search {} ({:.1f}% fewer) in {:.1f} s (target >= 15%)\n", r, s,
                100.0 * (1.0 - static_cast<double>(s) / static_cast<double>(r)), secs);
   }

@@ -14,6 +14,8 @@
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/render/Chart.hpp"
+#include "termes/render/Svg.hpp"
 #include "termes/sim/MakespanObjective.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
@@ -79,11 +81,23 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   const double total = static_cast<double>(all.size() * kTeams.size() + 5 + 5);
   double done = 0;
   ProgressLine progress("bench robots");
+  render::LineChart makespans{.title = "Makespan against team size",
+                              .x_label = "robots K",
+                              .y_label = "makespan (ticks)",
+                              .log2_x = true};
+  render::LineChart speedups{.title = "Speed-up against team size",
+                             .x_label = "robots K",
+                             .y_label = "makespan(1) / makespan(K)",
+                             .log2_x = true};
   for (const Instance& inst : all) {
     const Plan plan = planner::make_plan(inst.input);
     if (options.check && !sim::check_plan(plan).ok()) ++illegal;
     int64_t solo = 0;
     if (inst.table2) ++table2_models;
+    const int colour = static_cast<int>(makespans.series.size() / 2);
+    render::ChartSeries made{.name = inst.name, .colour = colour};
+    render::ChartSeries bound{.name = "lower bound LB (dashed)", .dashed = true, .colour = colour};
+    render::ChartSeries gain{.name = inst.name, .colour = colour};
     for (int32_t k : kTeams) {
       progress.update(done / total, fmt::format("{} with {} robots", inst.name, k));
       const Run r = run(plan, {.robots = k}, options);
@@ -98,6 +112,9 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
       }
       const double speedup = static_cast<double>(solo) / static_cast<double>(m);
       const double ratio = static_cast<double>(m) / static_cast<double>(res.lower_bound);
+      made.points.emplace_back(k, static_cast<double>(m));
+      bound.points.emplace_back(k, static_cast<double>(res.lower_bound));
+      gain.points.emplace_back(k, speedup);
       if (inst.table2) {
         if (k == 3 && speedup >= 2.5) ++speedup3_ok;
         if (k == 8 && speedup >= 5.0) ++speedup8_ok;
@@ -118,6 +135,21 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
           speedup / k, res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
           options.check ? (r.legal ? "yes" : "NO") : "unchecked");
     }
+    makespans.series.push_back(std::move(made));
+    makespans.series.push_back(std::move(bound));
+    speedups.series.push_back(std::move(gain));
+  }
+  {
+    render::ChartSeries ideal{.name = "ideal: speed-up K", .dashed = true, .colour = 8};
+    for (int32_t k : kTeams) ideal.points.emplace_back(k, k);
+    speedups.series.push_back(std::move(ideal));
+  }
+  if (!options.plot.empty()) {
+    render::write_picture(
+        render::line_charts_svg("termes bench robots: the rmst plan executed by K robots",
+                                {makespans, speedups}),
+        options.plot);
+    fmt::print(out, "plot: {}\n", options.plot);
   }
 
   fmt::print(out,

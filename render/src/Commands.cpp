@@ -86,16 +86,23 @@ Scene read_scene(const std::string& input, std::optional<int64_t> at) {
 
 }  // namespace
 
-int run_render(const std::string& input, std::optional<int64_t> at, const std::string& output) {
-  const bool png = ends_with(output, ".png");
-  if (!png && !ends_with(output, ".svg") && output != "-")
-    throw InputError(output, "unknown picture format; the output must end in .svg or .png");
-  const Scene scene = read_scene(input, at);
-  const std::string svg = render_svg(scene);
-  if (png)
-    write_png(svg, output);
+void check_picture_path(const std::string& path) {
+  if (!ends_with(path, ".png") && !ends_with(path, ".svg") && path != "-")
+    throw InputError(path, "unknown picture format; the output must end in .svg or .png");
+}
+
+void write_picture(const std::string& svg, const std::string& path) {
+  check_picture_path(path);
+  if (ends_with(path, ".png"))
+    write_png(svg, path);
   else
-    write_text(svg, output);
+    write_text(svg, path);
+}
+
+int run_render(const std::string& input, std::optional<int64_t> at, const std::string& output) {
+  check_picture_path(output);  // before the work, not after
+  const Scene scene = read_scene(input, at);
+  write_picture(render_svg(scene), output);
   if (output != "-") {
     const char* kinds[] = {"structure", "plan", "schedule"};
     fmt::print("rendered {} {}: {}x{} cells, blocks={} temporary={} step={} of {} -> {}\n",

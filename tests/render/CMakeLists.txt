@@ -4,7 +4,8 @@ add_executable(termes_render_tests
   test_render_svg.cpp
   test_render_png.cpp
   test_replay_html.cpp
-  test_render_commands.cpp)
+  test_render_commands.cpp
+  test_chart.cpp)
 target_link_libraries(termes_render_tests PRIVATE termes::render termes::planner
   GTest::gtest GTest::gtest_main termes_warnings)
 target_include_directories(termes_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -10,6 +10,8 @@ struct BenchOptions {
   bool check = true;            ///< run the plan checker on every plan (a failure fails the bench)
   double search_seconds = 1.0;  ///< quality: time limit of each search
   int32_t instances = 100;      ///< quality: instances per 15x15 distribution
+  /// table1 and robots: also draw the results to this .svg or .png file.
+  std::string plot;
 };
 
 /// Regenerates the paper's Table 1 (10x10, max height 15, 10..90 % empty, 5

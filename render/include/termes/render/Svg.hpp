@@ -45,4 +45,12 @@ std::string render_svg(const Scene& scene, const RenderOptions& options = {});
 /// std::runtime_error if librsvg refuses the SVG.
 void write_png(const std::string& svg, const std::string& path);
 
+/// Writes `svg` to `path` as a PNG when the path ends in .png, as the SVG
+/// text when it ends in .svg, or to standard output for "-". Throws
+/// InputError naming `path` for any other ending or a failed write.
+void write_picture(const std::string& svg, const std::string& path);
+/// The InputError write_picture() would throw for the ending of `path`, or
+/// nothing: lets a long run refuse a bad output name before it starts.
+void check_picture_path(const std::string& path);
+
 }  // namespace termes::render
