@@ -4,7 +4,7 @@ PRESET ?= $(if $(CI),ci,release)
 JOBS   ?= $(shell nproc)
 BIN     = build/$(PRESET)/cli/termes
 
-.PHONY: deps configure build test test-asan fuzz demo bench docs clean format
+.PHONY: deps configure build test test-asan test-tsan fuzz demo bench docs clean format
 
 deps:
 	@./deploy/install-deps.sh
@@ -41,6 +41,15 @@ FUZZ_SECONDS ?= 60
 fuzz: deps
 	./fuzz/run.sh $(FUZZ_SECONDS)
 
+# ThreadSanitizer on the multi-threaded code: the DDS nodes (coordinator,
+# world and agent processes, each under TSan), the dashboard's server thread
+# and the planner's search threads. Fast DDS itself is not instrumented;
+# deploy/sanitizers/tsan.supp names only it.
+test-tsan: deps
+	@cmake --preset tsan >/dev/null
+	@cmake --build --preset tsan -j $(JOBS)
+	ctest --preset tsan -j $(JOBS) -LE browser
+
 demo: build
 	@mkdir -p build/demo
 	$(BIN) launch data/taj_mahal.txt --robots 8 --time-scale 0.004 --profile loopback \
@@ -51,12 +60,13 @@ demo: build
 	@echo "replay:  file://$(CURDIR)/build/demo/replay.html"
 	@echo "picture: $(CURDIR)/build/demo/taj8.png"
 
-# The README's picture, regenerated from the current code: 8 robots building
-# the Giza pyramid, seen at tick 300.
+# The README's pictures, regenerated from the current code: 8 robots building
+# the Giza pyramid, seen at tick 300, and the Table 1 chart.
 docs: build
 	@mkdir -p docs build/docs
 	$(BIN) sim data/giza.txt --robots 8 -o build/docs/giza8.json -q
 	$(BIN) render build/docs/giza8.json --at 300 -o docs/giza8-tick300.png
+	$(BIN) bench table1 --plot docs/table1.png > build/docs/table1.md
 
 bench: build
 	$(BIN) bench table1
