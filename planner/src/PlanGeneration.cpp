@@ -34,7 +34,8 @@ void generate_actions(const RootedTree& tree, const MarkerLists& lists, std::vec
       // the highest parent value <= w, i.e. min(first, w). A delayed child
       // sits at 0 before its own first interval, doing nothing.
       kids.clear();
-      auto take = [&](int32_t w) {
+      // node and k by init-capture: clang before 16 cannot capture structured bindings.
+      auto take = [&, node = node, k = k](int32_t w) {
         for (int32_t c : tree.children(node)) {
           const int32_t kc = k - lists.shift(c);
           // No k-th interval, or nothing in the subtree moves in it: an
