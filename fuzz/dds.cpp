@@ -29,6 +29,7 @@
 #include "DdsWire.hpp"
 #include "FuzzCheck.hpp"
 #include "termes/coordinator/Build.hpp"
+#include "termes/core/InputError.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/dds/Convert.hpp"
 #include "termes/sim/WorldModel.hpp"
@@ -171,7 +172,14 @@ void resume_from(const dds::WorldSnapshot& w) {
   std::sort(team.begin(), team.end());
 
   coordinator::Build build(plan, {});
-  build.resume(w.heights, team);
+  try {
+    build.resume(w.heights, team);
+  } catch (const InputError&) {
+    // Heights the planner cannot resume from (say a boundary tower too tall
+    // for a ramp): run_coordinator reports it and exits with status 2,
+    // having moved nothing.
+    return;
+  }
   // CoordinatorNode's give-up bound after a resumption.
   const int64_t give_up = build.now() + 4 * build.graph().total_plan_ticks + 1000;
   while (!build.finished()) {
