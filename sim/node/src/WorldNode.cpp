@@ -1,12 +1,17 @@
 #include "termes/world_node/WorldNode.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -59,7 +64,13 @@ class WorldNode {
         worlds_(participant_.writer<wire::WorldState_>()),
         assignments_(participant_.reader<wire::Assignment_>(&assignment_events_)),
         results_(participant_.reader<wire::ActionResult_>(&result_events_)),
-        states_(participant_.reader<wire::RobotState_>(&state_events_)) {}
+        states_(participant_.reader<wire::RobotState_>(&state_events_)),
+        journal_path_(options.state_file.empty() ? "" : options.state_file + ".journal") {}
+
+  /// A fresh world starts a fresh journal.
+  void start_journal() {
+    if (!journal_path_.empty()) std::filesystem::remove(journal_path_);
+  }
 
   /// Starts from the saved state instead of the input's start heights.
   void restore(const WorldStateFile& saved) {
@@ -74,6 +85,28 @@ class WorldNode {
     version_ = saved.version;
     rejected_ = saved.rejected;
     if (saved.changes.size() == changes_.size()) changes_ = saved.changes;
+    // The journal may hold lines of a tick this state does not include (the
+    // world died between appending them and saving); they never happened.
+    // The wire's world state names the last change whenever version > 0.
+    last_change_ = saved.last_change;
+    if (version_ > 0 && !last_change_)
+      fmt::print(stderr,
+                 "termes world: {} does not say which block changed last; peers will refuse the "
+                 "world state until the next change\n",
+                 options_.state_file);
+    journal_bytes_ = saved.journal_bytes;
+
+    if (!journal_path_.empty() && std::filesystem::exists(journal_path_)) {
+      const auto size = std::filesystem::file_size(journal_path_);
+      if (size > journal_bytes_) {
+        std::filesystem::resize_file(journal_path_, journal_bytes_);
+        fmt::print(stderr, "termes world: cut {} uncommitted bytes off the journal\n",
+                   size - journal_bytes_);
+      } else if (size < journal_bytes_) {
+        fmt::print(stderr, "termes world: the journal is {} bytes short of the state's {}\n",
+                   journal_bytes_ - size, journal_bytes_);
+      }
+    }
     for (const dds::WorldRobot& r : saved.robots) {
       if (r.cell >= 0 && !model_.place_robot(r.robot, r.cell, r.carrying))
         throw InputError(options_.state_file,
@@ -112,9 +145,11 @@ class WorldNode {
       if (changed) publish();
     }
     const bool reached = model_.heights() == target_;
-    fmt::print("world: tick={} version={} operations={} rejected={} robots_on_grid={} target={}\n",
-               tick_, version_, model_.operations(), rejected_, model_.robots_on_grid().size(),
-               reached ? "reached" : "not-reached");
+    fmt::print(
+        "world: tick={} version={} operations={} rejected={} robots_on_grid={} target={} "
+        "failed={} redelivered={}\n",
+        tick_, version_, model_.operations(), rejected_, model_.robots_on_grid().size(),
+        reached ? "reached" : "not-reached", failed_, redelivered_);
     std::fflush(stdout);
     return 0;
   }
@@ -155,6 +190,8 @@ class WorldNode {
     const Grid& g = model_.grid();
     fmt::print(stderr, "termes world: robot {} removed from ({}, {}){}\n", robot, g.row(cell),
                g.col(cell), model_.carrying(robot) ? " with the block it carried" : "");
+    journal(fmt::format("{} {} 0 drop {} {} {} {}\n", tick_, robot, g.row(cell), g.col(cell),
+                        model_.carrying(robot) ? 1 : 0, dds::wall_ns() / 1000000));
     model_.remove_robot(robot);
     return true;
   }
@@ -175,10 +212,15 @@ class WorldNode {
         refused(a.error());
         continue;
       }
-      if (a->tick < tick_) continue;  // settled already: a re-delivery
-      if (const auto it = settled_.find(a->robot);
-          it != settled_.end() && a->sequence <= it->second)
+      if (a->tick < tick_) {  // settled already: a re-delivery
+        ++redelivered_;
         continue;
+      }
+      if (const auto it = settled_.find(a->robot);
+          it != settled_.end() && a->sequence <= it->second) {
+        ++redelivered_;
+        continue;
+      }
       PendingTick& p = pending_[a->tick];
       if (p.assigned.empty()) {
         p.tick = a->tick;
@@ -214,8 +256,10 @@ class WorldNode {
         continue;
       }
       if (const auto it = settled_.find(r->robot);
-          it != settled_.end() && r->sequence <= it->second)
-        continue;                                   // a duplicate of a settled result
+          it != settled_.end() && r->sequence <= it->second) {
+        ++redelivered_;  // a duplicate of a settled result
+        continue;
+      }
       results_seen_[{r->robot, r->sequence}] = *r;  // a duplicate overwrites itself
     }
   }
@@ -242,6 +286,7 @@ class WorldNode {
                    "action is not applied\n",
                    t, robot);
       } else if (it->second.status == dds::ActionStatus::Failed) {
+        ++failed_;
         fmt::print(stderr,
                    "termes world: tick {}: robot {} failed assignment {}; nothing applied "
                    "for it\n",
@@ -260,6 +305,14 @@ class WorldNode {
                  "{} rejected so far)\n",
                  t, v->robot, sim::rule_name(v->rule), v->detail, t, rejected_);
     } else {
+      const Grid& g = model_.grid();
+      const int64_t wall_ms = dds::wall_ns() / 1000000;
+      for (const ScheduleEvent& e : events) {
+        const uint64_t seq = p.assigned.at(e.robot).sequence;
+        journal(fmt::format("{} {} {} {} {} {} {} {}\n", t, e.robot, seq, action_name(e.action),
+                            e.cell < 0 ? -1 : g.row(e.cell), e.cell < 0 ? -1 : g.col(e.cell),
+                            e.carry ? 1 : 0, wall_ms));
+      }
       for (const ScheduleEvent& e : events) {
         if (e.action != RobotAction::Place && e.action != RobotAction::Remove) continue;
         ++version_;
@@ -301,11 +354,39 @@ class WorldNode {
     return w;
   }
 
+  /// One line for the journal, written before the state that includes it.
+  void journal(const std::string& line) {
+    if (!journal_path_.empty()) unsaved_ += line;
+  }
+
+  /// Appends the unsaved journal lines and flushes them to the disk.
+  void flush_journal() {
+    if (unsaved_.empty()) return;
+    const int fd = ::open(journal_path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) throw InputError(journal_path_, std::strerror(errno));
+    size_t done = 0;
+    while (done < unsaved_.size()) {
+      const ssize_t n = ::write(fd, unsaved_.data() + done, unsaved_.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const std::string why = std::strerror(errno);
+        ::close(fd);
+        throw InputError(journal_path_, why);
+      }
+      done += static_cast<size_t>(n);
+    }
+    if (::fsync(fd) != 0 || ::close(fd) != 0) throw InputError(journal_path_, std::strerror(errno));
+    journal_bytes_ += unsaved_.size();
+    unsaved_.clear();
+  }
+
   void publish() {
     const dds::WorldSnapshot w = snapshot();
     if (!options_.state_file.empty()) {
       try {
-        save_world_state({w.heights, w.tick, w.version, w.rejected, w.robots, w.changes},
+        flush_journal();
+        save_world_state({w.heights, w.tick, w.version, w.rejected, w.robots, w.changes,
+                          journal_bytes_, w.last_change},
                          options_.state_file);
       } catch (const InputError& e) {
         fmt::print(stderr, "termes world: cannot save the state: {}\n", e.what());
@@ -342,6 +423,14 @@ class WorldNode {
   dds::Reader<wire::RobotState_> states_;
   uint64_t refused_ = 0;
   Clock::time_point started_ = Clock::now();
+  // Every applied action and every robot taken off the grid, one line
+  // each: "tick robot sequence action row col carry wall_ms" (action
+  // "drop" for a robot removed), in STATE.journal.
+  std::string journal_path_;
+  std::string unsaved_;
+  uint64_t journal_bytes_ = 0;
+  uint64_t failed_ = 0;       // actions the robots reported failed
+  uint64_t redelivered_ = 0;  // assignments and results ignored as already settled
 };
 
 }  // namespace
@@ -364,7 +453,10 @@ int run_world(const WorldOptions& options) {
     if (!options.state_file.empty() && std::filesystem::exists(options.state_file))
       saved = load_world_state(options.state_file);
     WorldNode node(options, std::move(start));
-    if (saved) node.restore(*saved);
+    if (saved)
+      node.restore(*saved);
+    else
+      node.start_journal();
     return node.run();
   } catch (const InputError& e) {
     fmt::print(stderr, "termes world: error: {}\n", e.what());

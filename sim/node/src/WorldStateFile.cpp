@@ -1,8 +1,11 @@
 #include "termes/world_node/WorldStateFile.hpp"
 
+#include <array>
 #include <cerrno>
+
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -34,6 +37,11 @@ void save_world_state(const WorldStateFile& s, const std::string& path) {
       out += fmt::format("{}{}", i ? "," : "", s.changes[i]);
     out += "]";
   }
+  if (s.journal_bytes > 0) out += fmt::format(",\"journal_bytes\":{}", s.journal_bytes);
+  if (s.last_change)
+    out +=
+        fmt::format(",\"last_change\":[{},{},{},{}]", s.last_change->robot,
+                    g.row(s.last_change->cell), g.col(s.last_change->cell), s.last_change->delta);
   out += "}\n";
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -51,6 +59,13 @@ void save_world_state(const WorldStateFile& s, const std::string& path) {
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) throw InputError(tmp, std::strerror(errno));
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError(path, std::strerror(errno));
+  // The rename is durable only once the directory entry is on the disk too.
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 WorldStateFile load_world_state(const std::string& path) {
@@ -62,6 +77,7 @@ WorldStateFile load_world_state(const std::string& path) {
     int64_t id, row, col, carrying, sequence;
   };
   std::vector<RawRobot> raw;
+  std::optional<std::array<int64_t, 4>> raw_change;
   std::string key;
   json.begin_object();
   while (json.next_key(key)) {
@@ -78,6 +94,20 @@ WorldStateFile load_world_state(const std::string& path) {
       s.version = static_cast<uint64_t>(json.read_int(0, INT64_MAX));
     } else if (key == "rejected") {
       s.rejected = static_cast<uint64_t>(json.read_int(0, INT64_MAX));
+    } else if (key == "last_change") {
+      json.begin_array();
+      std::array<int64_t, 4> c{};
+      const int64_t lo[] = {0, 0, 0, -1};
+      const int64_t hi[] = {limits::kMaxRobots - 1, limits::kMaxInputSide * 4,
+                            limits::kMaxInputSide * 4, 1};
+      for (size_t f = 0; f < c.size(); ++f) {
+        if (!json.next_item()) json.fail("a change is [robot, row, col, delta]");
+        c[f] = json.read_int(lo[f], hi[f]);
+      }
+      if (json.next_item()) json.fail("a change is [robot, row, col, delta]");
+      raw_change = c;
+    } else if (key == "journal_bytes") {
+      s.journal_bytes = static_cast<uint64_t>(json.read_int(0, INT64_MAX));
     } else if (key == "changes") {
       json.begin_array();
       while (json.next_item())
@@ -108,6 +138,16 @@ WorldStateFile load_world_state(const std::string& path) {
   const Grid g = grid_of(s.heights);
   if (!s.changes.empty() && static_cast<int64_t>(s.changes.size()) != g.cells())
     throw InputError(path, "\"changes\" does not have one count per cell");
+  if (raw_change) {
+    const auto& c = *raw_change;
+    if (!g.contains(static_cast<int32_t>(c[1]), static_cast<int32_t>(c[2])) || c[3] == 0)
+      throw InputError(
+          path, fmt::format("last_change ({}, {}) delta {} does not fit the {}x{} world", c[1],
+                            c[2], c[3], g.rows, g.cols));
+    s.last_change = dds::WorldChange{
+        static_cast<int32_t>(c[0]), g.index(static_cast<int32_t>(c[1]), static_cast<int32_t>(c[2])),
+        static_cast<int32_t>(c[3])};
+  }
   for (const RawRobot& r : raw) {
     dds::WorldRobot w;
     w.robot = static_cast<int32_t>(r.id);
