@@ -47,7 +47,12 @@ struct Robot {
   uint64_t executing = 0;               ///< sequence being executed; 0 = none
   dds::RobotStatus status;
   std::map<uint64_t, dds::ActionResult> recent;
+  int64_t last_tick = -1;  ///< the world tick of the last assignment it answered
 };
+
+/// How often a robot says again how its last action ended while the world
+/// has not settled that tick (a restarted world has forgotten the result).
+constexpr auto kResendPeriod = 500ms;
 
 class AgentNode {
  public:
@@ -89,13 +94,20 @@ class AgentNode {
     while (!dds::stop_requested() && !bound.expired()) {
       wakeup_.wait_for(std::min<std::chrono::milliseconds>(options_.state_period, 50ms));
       take_worlds();
+      resync_from_world();
       take_assignments();
+      resend_unsettled();
       if (std::chrono::steady_clock::now() - last_state >= options_.state_period) {
         publish_states();
         last_state = std::chrono::steady_clock::now();
       }
     }
     stop_threads();
+    fmt::print(stderr,
+               "termes agent: robots {}..{} stop: executed={} stale_refused={} resent={} "
+               "resynced={}\n",
+               options_.first_id, options_.first_id + options_.count - 1, executed_.load(),
+               stale_refused_.load(), resent_, resynced_);
     // Leave visibly: every reader sees the robots' instances disposed now,
     // instead of waiting for the liveliness lease.
     for (auto& r : robots_) states_.dispose(dds::to_wire(r->status, grid()));
@@ -153,6 +165,58 @@ class AgentNode {
     }
   }
 
+  /// A robot the world took off the grid (it was lost: a partition, a
+  /// crash) is off the grid: once the world has settled its last action and
+  /// no longer has it on a cell, the robot goes back to the reservoir, from
+  /// where the coordinator lets it join again. (A real robot would be
+  /// carried off; the simulated one follows the world, the source of truth.)
+  void resync_from_world() {
+    std::lock_guard<std::mutex> world_lock(world_.mutex);
+    if (!world_.latest) return;
+    const dds::WorldSnapshot& w = *world_.latest;
+    for (auto& r : robots_) {
+      std::lock_guard<std::mutex> lock(r->mutex);
+      if (r->next || r->executing || !r->status.on_grid() || w.tick <= r->last_tick) continue;
+      const auto it = std::find_if(w.robots.begin(), w.robots.end(),
+                                   [&](const dds::WorldRobot& x) { return x.robot == r->id; });
+      if (it != w.robots.end() && it->cell >= 0) continue;
+      fmt::print(stderr,
+                 "termes agent: robot {}: the world has taken it off the grid (at tick {}); back "
+                 "in the reservoir\n",
+                 r->id, w.tick);
+      r->status.cell = -1;
+      r->status.height = 0;
+      r->status.carrying = false;
+      ++resynced_;
+    }
+  }
+
+  /// Says again how a robot's last action ended while the world has not
+  /// settled that tick; the world matches results by (robot, sequence), so
+  /// a copy it already has changes nothing.
+  void resend_unsettled() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_resend_ < kResendPeriod) return;
+    last_resend_ = now;
+    int64_t world_tick = 0;
+    Grid g{1, 1};
+    {
+      std::lock_guard<std::mutex> lock(world_.mutex);
+      if (!world_.latest) return;
+      world_tick = world_.latest->tick;
+      g = grid_of(world_.latest->heights);
+    }
+    std::vector<dds::ActionResult> again;
+    for (auto& r : robots_) {
+      std::lock_guard<std::mutex> lock(r->mutex);
+      if (r->next || r->executing || r->last_tick < 0 || world_tick > r->last_tick) continue;
+      if (const auto it = r->recent.find(r->status.sequence); it != r->recent.end())
+        again.push_back(it->second);
+    }
+    for (const auto& result : again) results_.write(dds::to_wire(result, g));
+    resent_ += again.size();
+  }
+
   void dispatch(Robot& r, const dds::Assignment& a) {
     std::optional<dds::ActionResult> resend;
     {
@@ -183,6 +247,7 @@ class AgentNode {
         r.executing = a.sequence;
         before = r.status;
       }
+      bool stale = false;
       DriverCommand c;
       c.robot = r.id;
       c.sequence = a.sequence;
@@ -205,13 +270,26 @@ class AgentNode {
           if (!r.next) r.next = a;
           continue;
         }
+        // The world settled this tick without the robot: it took the robot
+        // for lost. Acting on it now would act on a picture that is gone.
+        stale = world_.latest->tick > a.tick;
         const HeightMap& h = world_.latest->heights;
         c.grid = grid_of(h);
         c.heights_known = world_.latest->tick >= a.tick;
         c.from_height = before.cell >= 0 ? h.data()[before.cell] : 0;
         c.to_height = a.cell >= 0 ? h.data()[a.cell] : 0;
       }
-      const DriverOutcome outcome = a.action ? r.driver->execute(c, stop_) : DriverOutcome::Done;
+      if (stale) {
+        fmt::print(stderr,
+                   "termes agent: robot {} refuses assignment {} for tick {}: the world has "
+                   "settled that tick without it\n",
+                   r.id, a.sequence, a.tick);
+        ++stale_refused_;
+      }
+      const DriverOutcome outcome = stale      ? DriverOutcome::Failed
+                                    : a.action ? r.driver->execute(c, stop_)
+                                               : DriverOutcome::Done;
+      if (!stale && a.action) ++executed_;
       if (stop_) return;  // interrupted: report nothing, a restarted agent starts afresh
       dds::ActionResult result;
       result.robot = r.id;
@@ -249,6 +327,7 @@ class AgentNode {
           }
         }
         s.sequence = a.sequence;
+        r.last_tick = a.tick;
         r.executing = 0;
         r.recent[a.sequence] = result;
         while (r.recent.size() > kRecentResults) r.recent.erase(r.recent.begin());
@@ -301,6 +380,11 @@ class AgentNode {
   std::vector<wire::Assignment_> raw_;
   std::atomic<bool> stop_{false};
   uint64_t refused_ = 0;
+  std::atomic<uint64_t> executed_{0};       // actions the drivers carried out
+  std::atomic<uint64_t> stale_refused_{0};  // assignments for ticks settled without the robot
+  uint64_t resent_ = 0;                     // results said again to a world that had not settled
+  uint64_t resynced_ = 0;                   // robots put back in the reservoir by the world
+  std::chrono::steady_clock::time_point last_resend_{};
 };
 
 }  // namespace
