@@ -36,5 +36,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+# Fault injection on the DDS fleet (label faults).
+if(TERMES_WITH_DDS)
+  add_subdirectory(faults)
+endif()
 # The live dashboard: its server with no DDS, the page in Chromium, a fleet serving it.
 add_subdirectory(dashboard)
