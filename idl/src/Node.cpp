@@ -8,6 +8,8 @@
 
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 
+#include "termes/core/InputError.hpp"
+
 namespace termes::dds {
 namespace {
 
@@ -42,6 +44,19 @@ ParticipantOptions participant_options(const NodeOptions& options, const std::st
   p.domain_id = options.domain;
   p.name = name;
   p.partition = options.partition;
+  p.robots = options.robots;
+  if (!options.security_dir.empty()) {
+    if (options.identity.empty()) throw DdsError("--security-dir needs an identity to use");
+    p.security = security_files_in(options.security_dir, options.identity);
+    if (const std::string bad = unreadable_security_file(*p.security); !bad.empty()) {
+      const auto colon = bad.rfind(": ");
+      if (colon == std::string::npos) throw InputError(options.security_dir, bad);
+      throw InputError(bad.substr(0, colon),
+                       fmt::format("cannot read this DDS Security file of identity \"{}\" ({}); "
+                                   "deploy/security/make-certs.sh writes them",
+                                   options.identity, bad.substr(colon + 2)));
+    }
+  }
   if (options.profile == "default") {
     p.transport = TransportProfile::Default;
   } else if (options.profile == "loopback") {

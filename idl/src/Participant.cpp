@@ -1,5 +1,9 @@
 #include "termes/dds/Participant.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string_view>
 
@@ -9,6 +13,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
@@ -20,6 +25,77 @@
 #include "Duration.hpp"
 
 namespace termes::dds {
+
+namespace {
+/// "robot/", or "P/robot/" under partition P.
+std::string robot_partition_prefix(const std::string& partition) {
+  return partition.empty() ? "robot/" : partition + "/robot/";
+}
+}  // namespace
+
+/// Tells the participant's RobotWriterGuard which robots each discovered
+/// writer of robot state or results publishes for, from its partitions.
+class ParticipantEvents : public fdds::DomainParticipantListener {
+ public:
+  ParticipantEvents(RobotWriterGuard& guard, const std::string& partition)
+      : guard_(guard), prefix_(robot_partition_prefix(partition)) {}
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    const eprosima::fastrtps::rtps::InstanceHandle_t handle(info.info.guid());
+    if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
+      guard_.removed(handle);
+      return;
+    }
+    std::vector<int32_t> robots;
+    for (const std::string& name : info.info.m_qos.m_partition.names()) {
+      // Exactly "P/robot/N": a pattern or a longer name speaks for no robot.
+      if (name.size() <= prefix_.size() || name.compare(0, prefix_.size(), prefix_) != 0) continue;
+      const std::string digits = name.substr(prefix_.size());
+      if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+        continue;
+      robots.push_back(std::stoi(digits));
+    }
+    guard_.discovered(handle, std::move(robots));
+  }
+
+ private:
+  RobotWriterGuard& guard_;
+  std::string prefix_;
+};
+
+std::string robot_partition(const std::string& partition, int32_t robot) {
+  return robot_partition_prefix(partition) + std::to_string(robot);
+}
+
+SecurityFiles security_files_in(const std::string& dir, const std::string& identity) {
+  const std::filesystem::path d = std::filesystem::absolute(dir);
+  const std::filesystem::path who = d / identity;
+  return {.identity_ca = (d / "ca.pem").string(),
+          .certificate = (who / "cert.pem").string(),
+          .private_key = (who / "key.pem").string(),
+          .permissions_ca = (d / "ca.pem").string(),
+          .governance = (d / "governance.p7s").string(),
+          .permissions = (who / "permissions.p7s").string()};
+}
+
+std::string agent_identity(int32_t first, int32_t count) {
+  return fmt::format("agent-{}-{}", first, first + count - 1);
+}
+
+std::string unreadable_security_file(const SecurityFiles& files) {
+  for (const std::string* path : {&files.identity_ca, &files.certificate, &files.private_key,
+                                  &files.permissions_ca, &files.governance, &files.permissions}) {
+    if (path->empty()) return "a DDS Security file path is empty";
+    std::error_code ec;
+    if (std::filesystem::is_directory(*path, ec)) return *path + ": is a directory";
+    std::ifstream f(*path);
+    if (!f || f.peek() == std::ifstream::traits_type::eof()) {
+      return fmt::format("{}: {}", *path, f ? "empty" : std::strerror(errno));
+    }
+  }
+  return "";
+}
+
 namespace {
 
 using eprosima::fastrtps::rtps::IPLocator;
@@ -48,6 +124,26 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
     }
   }
   qos.name(options.name);
+  if (options.security) {
+    const SecurityFiles& f = *options.security;
+    if (const std::string bad = unreadable_security_file(f); !bad.empty()) {
+      throw DdsError("cannot read a DDS Security file: " + bad);
+    }
+    const auto uri = [](const std::string& path) {
+      return "file://" + std::filesystem::absolute(path).string();
+    };
+    auto& props = qos.properties().properties();
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.certificate));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                       uri(f.permissions_ca));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = to_duration(options.lease);
   discovery.leaseDuration_announcementperiod = to_duration(options.lease / 4);
@@ -92,9 +188,21 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
         fmt::format("DDS domain {} is outside [0, {}]", options.domain_id, kMaxDomainId));
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant(options.domain_id, participant_qos(options));
+  const fdds::DomainParticipantQos qos = participant_qos(options);
+  if (options.security) {
+    robot_writers_ = std::make_unique<RobotWriterGuard>();
+    events_ = std::make_unique<ParticipantEvents>(*robot_writers_, options.partition);
+  }
+  // Discovery callbacks are not masked; StatusMask::none() keeps the
+  // entities' own statuses with their own listeners.
+  participant_ =
+      factory->create_participant(options.domain_id, qos, events_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
-    throw DdsError(fmt::format("cannot create a DDS participant on domain {}", options.domain_id));
+    throw DdsError(fmt::format("cannot create a DDS participant on domain {}{}", options.domain_id,
+                               options.security
+                                   ? " (with DDS Security: Fast DDS's log above says why; are the "
+                                     "certificate, key and permissions from one make-certs.sh run?)"
+                                   : ""));
   }
   try {
     register_type<wire::RobotState_PubSubType>(*participant_, Topic::RobotState);
@@ -120,6 +228,27 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     if (publisher_ == nullptr || subscriber_ == nullptr) {
       throw DdsError("cannot create the DDS publisher and subscriber");
     }
+    if (options.security) {
+      // Robot state and results travel in per-robot partitions, which
+      // access control can grant robot by robot (it cannot see keys).
+      if (!options.robots.empty()) {
+        fdds::PublisherQos robot_pub_qos;
+        for (int32_t r : options.robots) {
+          robot_pub_qos.partition().push_back(robot_partition(options.partition, r).c_str());
+        }
+        robot_publisher_ = participant_->create_publisher(robot_pub_qos);
+      }
+      fdds::SubscriberQos robot_sub_qos;
+      robot_sub_qos.partition().push_back(
+          (robot_partition_prefix(options.partition) + "*").c_str());
+      robot_subscriber_ = participant_->create_subscriber(robot_sub_qos);
+      if ((!options.robots.empty() && robot_publisher_ == nullptr) ||
+          robot_subscriber_ == nullptr) {
+        throw DdsError(
+            "cannot create the DDS publisher and subscriber of the robots' partitions "
+            "(does this identity's permissions grant them?)");
+      }
+    }
   } catch (...) {
     teardown();
     throw;
@@ -141,11 +270,26 @@ void Participant::teardown() {
 fdds::DataWriter& Participant::create_writer(Topic topic, fdds::DataWriterListener* listener,
                                              const fdds::StatusMask& mask) {
   fdds::DataWriterQos qos = writer_qos(topic);
-  if (options_.transport == TransportProfile::Loopback) qos.data_sharing().off();
-  fdds::DataWriter* writer =
-      publisher_->create_datawriter(&this->topic(topic), qos, listener, mask);
+  // Data sharing would hand samples over in shared memory, past the crypto
+  // plugin: off with security.
+  if (options_.transport == TransportProfile::Loopback || options_.security) {
+    qos.data_sharing().off();
+  }
+  fdds::Publisher* publisher = publisher_;
+  if (options_.security && robot_written(topic)) {
+    if (robot_publisher_ == nullptr) {
+      throw DdsError(fmt::format(
+          "cannot create a writer on {}: on a secure fleet only a participant that owns "
+          "robots writes it (ParticipantOptions::robots)",
+          topic_name(topic)));
+    }
+    publisher = robot_publisher_;
+  }
+  fdds::DataWriter* writer = publisher->create_datawriter(&this->topic(topic), qos, listener, mask);
   if (writer == nullptr) {
-    throw DdsError(fmt::format("cannot create a writer on {}", topic_name(topic)));
+    throw DdsError(
+        fmt::format("cannot create a writer on {}{}", topic_name(topic),
+                    options_.security ? " (do this identity's permissions allow it?)" : ""));
   }
   return *writer;
 }
@@ -153,11 +297,17 @@ fdds::DataWriter& Participant::create_writer(Topic topic, fdds::DataWriterListen
 fdds::DataReader& Participant::create_reader(Topic topic, fdds::DataReaderListener* listener,
                                              const fdds::StatusMask& mask) {
   fdds::DataReaderQos qos = reader_qos(topic);
-  if (options_.transport == TransportProfile::Loopback) qos.data_sharing().off();
+  if (options_.transport == TransportProfile::Loopback || options_.security) {
+    qos.data_sharing().off();
+  }
+  fdds::Subscriber* subscriber =
+      options_.security && robot_written(topic) ? robot_subscriber_ : subscriber_;
   fdds::DataReader* reader =
-      subscriber_->create_datareader(&this->topic(topic), qos, listener, mask);
+      subscriber->create_datareader(&this->topic(topic), qos, listener, mask);
   if (reader == nullptr) {
-    throw DdsError(fmt::format("cannot create a reader on {}", topic_name(topic)));
+    throw DdsError(
+        fmt::format("cannot create a reader on {}{}", topic_name(topic),
+                    options_.security ? " (do this identity's permissions allow it?)" : ""));
   }
   return *reader;
 }

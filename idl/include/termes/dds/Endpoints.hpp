@@ -1,6 +1,12 @@
 #pragma once
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
@@ -44,6 +50,61 @@ struct TopicOf<wire::BuildProgress_> {
   static constexpr Topic value = Topic::BuildProgress;
 };
 
+/// On a secure fleet, the robots each remote writer of robot state and
+/// results may speak for: the robots whose partitions (robot_partition() in
+/// Participant.hpp) it publishes in. Access control lets a writer into a
+/// robot's partition only if its participant's signed permissions grant it,
+/// so what this guard learns from discovery is backed by the CA; a Reader
+/// with a guard then drops every sample whose robot_id the writer may not
+/// speak for (an agent of robots 0..3 writing robot 5's state on its own,
+/// legitimate writer). Thread-safe: discovery fills it from Fast DDS's
+/// threads, readers ask from the node's.
+class RobotWriterGuard {
+ public:
+  using Key = std::array<uint8_t, 16>;
+  static Key key(const fdds::InstanceHandle_t& handle) {
+    Key k{};
+    const eprosima::fastrtps::rtps::octet* bytes = handle.value;
+    std::copy(bytes, bytes + k.size(), k.begin());
+    return k;
+  }
+  /// Writer `writer` was discovered (or changed) with the robot partitions
+  /// `robots`.
+  void discovered(const fdds::InstanceHandle_t& writer, std::vector<int32_t> robots) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writers_[key(writer)] = std::move(robots);
+  }
+  void removed(const fdds::InstanceHandle_t& writer) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writers_.erase(key(writer));
+  }
+  /// Whether `writer` may publish robot `robot`'s samples; counts (and logs
+  /// the first few) refusals.
+  bool allows(const fdds::InstanceHandle_t& writer, int32_t robot) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto it = writers_.find(key(writer));
+      if (it != writers_.end() &&
+          std::find(it->second.begin(), it->second.end(), robot) != it->second.end())
+        return true;
+    }
+    if (dropped_.fetch_add(1) < 10) {
+      std::fprintf(stderr,
+                   "termes: dropped a sample for robot %d from a writer not in that robot's "
+                   "partition\n",
+                   robot);
+    }
+    return false;
+  }
+  /// Samples dropped so far.
+  uint64_t dropped() const { return dropped_.load(); }
+
+ private:
+  std::mutex mutex_;
+  std::map<Key, std::vector<int32_t>> writers_;
+  std::atomic<uint64_t> dropped_{0};
+};
+
 /// A typed handle on a DataWriter that a Participant owns: valid as long as
 /// the participant is.
 template <class Msg>
@@ -74,7 +135,10 @@ class Writer {
 template <class Msg>
 class Reader {
  public:
-  explicit Reader(fdds::DataReader& reader) : reader_(&reader) {}
+  /// `guard`, if any (a secure fleet's robot-state and result readers),
+  /// must outlive the reader; samples it refuses are never returned.
+  explicit Reader(fdds::DataReader& reader, RobotWriterGuard* guard = nullptr)
+      : reader_(&reader), guard_(guard) {}
 
   /// Takes every sample waiting, in arrival order; skips disposals and
   /// other samples without data.
@@ -83,7 +147,7 @@ class Reader {
     Msg sample;
     fdds::SampleInfo info;
     while (reader_->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) out.push_back(sample);
+      if (info.valid_data && admitted(sample, info)) out.push_back(sample);
     }
     return out;
   }
@@ -101,7 +165,7 @@ class Reader {
     std::vector<Taken> out;
     Taken t;
     while (reader_->take_next_sample(&t.sample, &t.info) == ReturnCode::RETCODE_OK) {
-      out.push_back(t);
+      if (admitted(t.sample, t.info)) out.push_back(t);
     }
     return out;
   }
@@ -126,7 +190,18 @@ class Reader {
   fdds::DataReader& raw() const { return *reader_; }
 
  private:
+  bool admitted(const Msg& sample, const fdds::SampleInfo& info) {
+    if constexpr (requires { sample.robot_id(); }) {
+      // An instance-state change Fast DDS makes itself (no writers left)
+      // names no writer, and no peer can forge one.
+      if (!info.valid_data && !info.publication_handle.isDefined()) return true;
+      if (guard_ != nullptr) return guard_->allows(info.publication_handle, sample.robot_id());
+    }
+    return true;
+  }
+
   fdds::DataReader* reader_;
+  RobotWriterGuard* guard_ = nullptr;
 };
 
 }  // namespace termes::dds

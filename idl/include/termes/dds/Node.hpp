@@ -42,10 +42,21 @@ struct NodeOptions {
   double max_seconds = 0;
   /// DDS partition; empty = the default partition.
   std::string partition;
+  /// DDS Security: a folder written by deploy/security/make-certs.sh, whose
+  /// `identity` subfolder holds this node's certificate, key and
+  /// permissions. Empty: no security.
+  std::string security_dir;
+  /// world, coordinator, observer, or agent-F-L (agent_identity()).
+  std::string identity;
+  /// The robots this node speaks for (an agent's), see
+  /// ParticipantOptions::robots.
+  std::vector<int32_t> robots;
 };
 
 /// The participant options `options` describe, named `name`. Throws
-/// DdsError for an unknown profile.
+/// DdsError for an unknown profile, and InputError (exit status 2) naming
+/// the file when a DDS Security file of security_dir/identity is missing
+/// or unreadable.
 ParticipantOptions participant_options(const NodeOptions& options, const std::string& name);
 
 /// The run-time bound of NodeOptions::max_seconds.

@@ -2,8 +2,11 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -41,6 +44,39 @@ inline constexpr const char* kXmlParticipantProfile = "termes_participant";
 /// leaves the 16-bit port range past it.
 inline constexpr uint32_t kMaxDomainId = 232;
 
+/// DDS Security (issue 7): the files of one participant's identity, as
+/// paths (Participant makes them file:// URIs for Fast DDS's builtin
+/// PKI-DH, Access-Permissions and AES-GCM-GMAC plugins).
+/// deploy/security/make-certs.sh writes them; deploy/security/README.md says
+/// what each is.
+struct SecurityFiles {
+  std::string identity_ca;     ///< CA that signed every identity certificate (PEM)
+  std::string certificate;     ///< this participant's identity certificate (PEM)
+  std::string private_key;     ///< its private key (PEM, unencrypted)
+  std::string permissions_ca;  ///< CA that signed governance and permissions (PEM)
+  std::string governance;      ///< the domain's signed governance (S/MIME)
+  std::string permissions;     ///< this participant's signed permissions (S/MIME)
+};
+
+/// The files make-certs.sh writes under `dir` for `identity` (world,
+/// coordinator, observer, or agent-F-L for an agent of robots F..L):
+/// DIR/ca.pem as both CAs, DIR/governance.p7s, and DIR/IDENTITY/{cert.pem,
+/// key.pem,permissions.p7s}.
+SecurityFiles security_files_in(const std::string& dir, const std::string& identity);
+/// The identity make-certs.sh names an agent process of robots
+/// first..first+count-1: "agent-F-L".
+std::string agent_identity(int32_t first, int32_t count);
+/// "" if every file of `files` can be read; otherwise the first that
+/// cannot, and why, e.g. "/x/ca.pem: No such file or directory".
+std::string unreadable_security_file(const SecurityFiles& files);
+
+/// The partition robot `robot`'s state and results travel in on a secure
+/// fleet: "robot/N", or "P/robot/N" under partition P. A participant's
+/// permissions grant it the partitions of the robots it owns, so access
+/// control (which checks topics and partitions, never keys) decides per
+/// robot who may write its state; see RobotWriterGuard for the key.
+std::string robot_partition(const std::string& partition, int32_t robot);
+
 /// Everything a Participant is built from.
 struct ParticipantOptions {
   uint32_t domain_id = 0;  ///< 0..kMaxDomainId
@@ -53,6 +89,15 @@ struct ParticipantOptions {
   /// Empty: the default partition, as ROS 2 uses. Otherwise this
   /// participant's writers and readers only match peers in the same one.
   std::string partition;
+  /// DDS Security: authenticate with these files, and obey (and make peers
+  /// obey) their governance and permissions. Unset: no security, and no
+  /// secure participant will talk to this one.
+  std::optional<SecurityFiles> security;
+  /// The robots this participant speaks for (an agent's). With security,
+  /// its robot-state and result writers publish in these robots'
+  /// partitions (robot_partition), and its robot-state and result readers
+  /// read every robot's partition; without, unused.
+  std::vector<int32_t> robots;
 };
 
 /// A failure to set up DDS entities: the message says which and why.
@@ -60,6 +105,8 @@ class DdsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+class ParticipantEvents;
 
 /// One DomainParticipant with every fleet type registered and every topic of
 /// Topics.hpp created, plus one publisher and one subscriber. Construction
@@ -87,10 +134,22 @@ class Participant {
   Writer<Msg> writer(fdds::DataWriterListener* listener = nullptr) {
     return Writer<Msg>(create_writer(TopicOf<Msg>::value, listener));
   }
+  /// With security, a robot-state or result reader drops samples whose
+  /// robot_id their writer may not speak for (RobotWriterGuard).
   template <class Msg>
   Reader<Msg> reader(fdds::DataReaderListener* listener = nullptr) {
-    return Reader<Msg>(create_reader(TopicOf<Msg>::value, listener));
+    constexpr Topic topic = TopicOf<Msg>::value;
+    return Reader<Msg>(create_reader(topic, listener),
+                       robot_written(topic) ? robot_writers_.get() : nullptr);
   }
+
+  /// Whether robots write `topic` (robot state and results): on a secure
+  /// fleet those travel in per-robot partitions.
+  static constexpr bool robot_written(Topic topic) {
+    return topic == Topic::RobotState || topic == Topic::ActionResult;
+  }
+  /// What discovery has learnt of robot writers; null without security.
+  RobotWriterGuard* robot_writers() const { return robot_writers_.get(); }
 
   fdds::DomainParticipant& domain_participant() const { return *participant_; }
   fdds::Topic& topic(Topic topic) const { return *topics_[static_cast<size_t>(topic)]; }
@@ -105,9 +164,17 @@ class Participant {
   void teardown();
 
   ParticipantOptions options_;
+  /// Secure only: the robot writers discovery has seen, and the listener
+  /// that tells it. Both outlive participant_ (teardown deletes it first).
+  std::unique_ptr<RobotWriterGuard> robot_writers_;
+  std::unique_ptr<ParticipantEvents> events_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  /// Secure only: the publisher in this participant's robots' partitions and
+  /// the subscriber to every robot's partition (robot_written topics).
+  fdds::Publisher* robot_publisher_ = nullptr;
+  fdds::Subscriber* robot_subscriber_ = nullptr;
   std::array<fdds::Topic*, kTopics.size()> topics_{};
 };
 
