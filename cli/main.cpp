@@ -403,6 +403,18 @@ void add_node_options(CLI::App* app, termes::dds::NodeOptions& node) {
       ->capture_default_str();
   app->add_option("--partition", node.partition, "DDS partition (empty = the default one)");
 }
+
+/// --security-dir and --identity (DDS Security, deploy/security/README.md).
+void add_security_options(CLI::App* app, termes::dds::NodeOptions& node,
+                          const std::string& identity) {
+  node.identity = identity;
+  app->add_option("--security-dir", node.security_dir,
+                  "DDS Security: the folder deploy/security/make-certs.sh wrote (CA, governance, "
+                  "one subfolder per identity)");
+  app->add_option("--identity", node.identity,
+                  "Identity subfolder of --security-dir (default: " +
+                      (identity.empty() ? std::string("agent-ID-LAST") : identity) + ")");
+}
 #endif
 
 }  // namespace
@@ -588,6 +600,7 @@ int main(int argc, char** argv) {
   worldc->add_option("--state", world_options.state_file,
                      "Save the state here after every tick; start from it if it exists");
   add_node_options(worldc, world_options.node);
+  add_security_options(worldc, world_options.node, "world");
 
   coordinator_node::CoordinatorNodeOptions coord_options;
   auto* coordc = app.add_subcommand(
@@ -607,6 +620,7 @@ int main(int argc, char** argv) {
   coordc->add_option("--schedule", coord_options.schedule,
                      "Write the issued events as a checked termes-schedule/1 file");
   add_node_options(coordc, coord_options.node);
+  add_security_options(coordc, coord_options.node, "coordinator");
 
   robot_agent::AgentOptions agent_options;
   auto* agentc = app.add_subcommand(
@@ -624,6 +638,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   add_node_options(agentc, agent_options.node);
+  add_security_options(agentc, agent_options.node, "");
 
   world_node::LaunchOptions launch_options;
   auto* launchc = app.add_subcommand(
@@ -647,6 +662,11 @@ int main(int argc, char** argv) {
   launchc->add_option("--schedule", launch_schedule,
                       "Passed to the coordinator: write the checked schedule here");
   add_node_options(launchc, launch_options.node);
+  launchc->add_flag("--secure", launch_options.secure,
+                    "DDS Security for every node: with --security-dir, its files; without, a "
+                    "fresh CA and identities for this launch only");
+  launchc->add_option("--security-dir", launch_options.node.security_dir,
+                      "DDS Security files from deploy/security/make-certs.sh (implies --secure)");
 #endif
 
   try {
@@ -687,8 +707,14 @@ int main(int argc, char** argv) {
 #ifdef TERMES_WITH_DDS
     if (*worldc) return world_node::run_world(world_options);
     if (*coordc) return coordinator_node::run_coordinator(coord_options);
-    if (*agentc)
+    if (*agentc) {
+      for (int32_t k = 0; k < agent_options.count; ++k)
+        agent_options.node.robots.push_back(agent_options.first_id + k);
+      if (agent_options.node.identity.empty())
+        agent_options.node.identity =
+            termes::dds::agent_identity(agent_options.first_id, agent_options.count);
       return robot_agent::run_agent(agent_options, robot_agent::simulated_drivers(agent_options));
+    }
     if (*launchc) {
       if (!launch_tree.empty()) launch_options.coordinator_args = {"--tree", launch_tree};
       if (!launch_schedule.empty()) {

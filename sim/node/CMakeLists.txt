@@ -9,3 +9,6 @@ add_library(termes::world_node ALIAS termes_world_node)
 target_include_directories(termes_world_node PUBLIC include)
 target_link_libraries(termes_world_node PUBLIC termes::core termes::dds
   PRIVATE termes::sim termes::planner fmt::fmt termes_warnings)
+# termes launch --secure makes its certificates with this script.
+set_source_files_properties(src/Launch.cpp PROPERTIES COMPILE_DEFINITIONS
+  TERMES_MAKE_CERTS="${PROJECT_SOURCE_DIR}/deploy/security/make-certs.sh")

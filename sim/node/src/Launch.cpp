@@ -154,6 +154,25 @@ bool in_use(const fs::path& path) {
   return false;
 }
 
+/// Runs deploy/security/make-certs.sh for this launch's robots and agents
+/// into `dir`, its output on stderr. Returns its exit status.
+int make_certs(const std::string& script, const std::string& dir, int32_t robots, int32_t agents) {
+  std::vector<std::string> args = {"/bin/bash", script, dir};
+  args.insert(args.end(), {"--robots", std::to_string(robots), "--agents", std::to_string(agents)});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);  // keep stdout for the summary
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int ws = 0;
+  if (pid < 0 || ::waitpid(pid, &ws, 0) != pid) return 127;
+  return decode_status(ws);
+}
+
 }  // namespace
 
 int clean_fastdds_shm() {
@@ -203,8 +222,43 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
     return 3;
   }
   const std::string dir = dir_template;
+  const auto robots_of_agent = [&](int32_t a) {
+    return o.robots / agents + (a < o.robots % agents ? 1 : 0);
+  };
+  // DDS Security: every node gets --security-dir. Without a folder, a fresh
+  // CA and identities for exactly this launch, made here and gone with it.
+  std::string security_dir = o.node.security_dir;
+  if (o.secure || !security_dir.empty()) {
+    if (security_dir.empty()) {
+      security_dir = dir + "/security";
+      const std::string script = o.make_certs.empty() ? TERMES_MAKE_CERTS : o.make_certs;
+      if (const int made = make_certs(script, security_dir, o.robots, agents); made != 0) {
+        fmt::print(stderr, "termes launch: {} failed (status {})\n", script, made);
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        return made == 2 ? 2 : 3;
+      }
+    }
+    security_dir = fs::absolute(security_dir).string();
+    std::vector<std::string> identities = {"world", "coordinator"};
+    for (int32_t a = 0, first = 0; a < agents; first += robots_of_agent(a), ++a)
+      identities.push_back(dds::agent_identity(first, robots_of_agent(a)));
+    for (const std::string& id : identities) {
+      const std::string bad =
+          dds::unreadable_security_file(dds::security_files_in(security_dir, id));
+      if (bad.empty()) continue;
+      fmt::print(stderr,
+                 "termes launch: identity {}: cannot read {}; make the files with "
+                 "deploy/security/make-certs.sh {} --robots {} --agents {}\n",
+                 id, bad, security_dir, o.robots, agents);
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+      return 2;
+    }
+  }
   std::vector<std::string> common = {"--domain", std::to_string(o.node.domain), "--profile",
                                      o.node.profile};
+  if (!security_dir.empty()) common.insert(common.end(), {"--security-dir", security_dir});
   if (o.node.max_seconds > 0)
     common.insert(common.end(), {"--max-seconds", fmt::format("{}", o.node.max_seconds)});
   if (!o.node.partition.empty()) common.insert(common.end(), {"--partition", o.node.partition});
@@ -218,7 +272,7 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
   children.back().pid = spawn(self, with({"world", o.input}), children.back().out);
   int32_t next_id = 0;
   for (int32_t a = 0; a < agents; ++a) {
-    const int32_t count = o.robots / agents + (a < o.robots % agents ? 1 : 0);
+    const int32_t count = robots_of_agent(a);
     children.push_back({fmt::format("agent {}", a), -1, "", {}});
     children.back().pid =
         spawn(self,
@@ -246,10 +300,15 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
   if (::isatty(STDOUT_FILENO)) {
     try {
       dds::route_fastdds_log_to_stderr();
+      dds::NodeOptions watch = o.node;
+      if (!security_dir.empty()) {
+        watch.security_dir = security_dir;
+        watch.identity = "observer";  // reads progress, writes nothing
+      }
       watcher =
-          std::make_unique<dds::Participant>(dds::participant_options(o.node, "termes launch"));
+          std::make_unique<dds::Participant>(dds::participant_options(watch, "termes launch"));
       progress.emplace(watcher->reader<dds::wire::BuildProgress_>());
-    } catch (const dds::DdsError& e) {
+    } catch (const std::exception& e) {
       fmt::print(stderr, "termes launch: no progress line: {}\n", e.what());
     }
   }

@@ -17,6 +17,12 @@ struct LaunchOptions {
   std::vector<std::string> coordinator_args;  ///< extra options, e.g. --tree mst
   bool json = false;                          ///< print the results as one JSON object
   double grace_seconds = 3;                   ///< between SIGTERM and SIGKILL at teardown
+  /// DDS Security for every node: with node.security_dir, its files (which
+  /// must hold an agent-F-L identity for each agent of this launch); without,
+  /// a fresh CA and identities made by make_certs into the launch's
+  /// temporary folder, gone when the launch ends.
+  bool secure = false;
+  std::string make_certs;  ///< deploy/security/make-certs.sh; empty = the source tree's
 };
 
 /// termes launch: a whole fleet on this host, as separate processes of
@@ -26,7 +32,8 @@ struct LaunchOptions {
 /// rest down (SIGTERM, then SIGKILL after the grace period) and removes
 /// Fast DDS shared-memory files that no live process holds. Prints the
 /// coordinator's and the world's summary lines (or JSON) and returns the
-/// coordinator's exit status.
+/// coordinator's exit status. With `secure`, every node runs with DDS
+/// Security (--security-dir); missing security files are exit status 2.
 int run_launch(const LaunchOptions& options, const std::string& self);
 
 /// Removes Fast DDS shared-memory files left by dead processes: with
