@@ -34,6 +34,20 @@ add_dependencies(termes_fleet_tests termes)
 gtest_discover_tests(termes_fleet_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120)
 
+# DDS Security (issue 7): certificates from deploy/security/make-certs.sh
+# into a temporary folder; rogue participants, robots overstepping their
+# permissions, and a secure fleet's build. Skipped if openssl is missing.
+add_executable(termes_security_tests test_security.cpp)
+target_link_libraries(termes_security_tests PRIVATE termes::dds termes::planner termes::sim
+  GTest::gtest GTest::gtest_main fmt::fmt termes_warnings)
+target_include_directories(termes_security_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(termes_security_tests PRIVATE TERMES_EXE="$<TARGET_FILE:termes>"
+  TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  TERMES_MAKE_CERTS="${PROJECT_SOURCE_DIR}/deploy/security/make-certs.sh")
+add_dependencies(termes_security_tests termes)
+gtest_discover_tests(termes_security_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120)
+
 # Several hosts: world and coordinator in one network namespace, agents in
 # another, over veth with the discovery-server profile. Skipped (and says
 # so) where namespaces cannot be made.
