@@ -12,6 +12,9 @@ PACKAGES=(
   # code generator (run at build time; it pulls in a Java runtime) and the
   # `fastdds` command line tool (shm clean, discovery server).
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # DDS Security: deploy/security/make-certs.sh makes the CA, identities and
+  # signed permissions with the openssl command.
+  openssl
   # termes render and replay: SVG to PNG through librsvg and cairo, a font for
   # the text, and a real browser for the replay page's tests.
   librsvg2-dev fonts-dejavu-core chromium
