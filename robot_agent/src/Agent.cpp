@@ -47,7 +47,8 @@ struct Robot {
   uint64_t executing = 0;               ///< sequence being executed; 0 = none
   dds::RobotStatus status;
   std::map<uint64_t, dds::ActionResult> recent;
-  int64_t last_tick = -1;  ///< the world tick of the last assignment it answered
+  int64_t last_tick = -1;    ///< the world tick of the last assignment it answered
+  bool world_knows = false;  ///< a world state has listed this robot
 };
 
 /// How often a robot says again how its last action ended while the world
@@ -166,20 +167,27 @@ class AgentNode {
   }
 
   /// A robot the world took off the grid (it was lost: a partition, a
-  /// crash) is off the grid: once the world has settled its last action and
-  /// no longer has it on a cell, the robot goes back to the reservoir, from
-  /// where the coordinator lets it join again. (A real robot would be
-  /// carried off; the simulated one follows the world, the source of truth.)
+  /// crash) is off the grid: once a world that has listed the robot has
+  /// settled its last action and no longer has it on a cell, the robot goes
+  /// back to the reservoir, from where the coordinator lets it join again.
+  /// (A real robot would be carried off; the simulated one follows the
+  /// world, the source of truth.)
   void resync_from_world() {
     std::lock_guard<std::mutex> world_lock(world_.mutex);
     if (!world_.latest) return;
     const dds::WorldSnapshot& w = *world_.latest;
     for (auto& r : robots_) {
       std::lock_guard<std::mutex> lock(r->mutex);
-      if (r->next || r->executing || !r->status.on_grid() || w.tick <= r->last_tick) continue;
       const auto it = std::find_if(w.robots.begin(), w.robots.end(),
                                    [&](const dds::WorldRobot& x) { return x.robot == r->id; });
-      if (it != w.robots.end() && it->cell >= 0) continue;
+      if (it != w.robots.end()) {
+        r->world_knows = true;
+        if (it->cell >= 0) continue;
+      }
+      if (!r->world_knows || r->next || r->executing || !r->status.on_grid() ||
+          w.tick <= r->last_tick)
+        continue;
+
       fmt::print(stderr,
                  "termes agent: robot {}: the world has taken it off the grid (at tick {}); back "
                  "in the reservoir\n",
