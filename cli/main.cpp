@@ -36,6 +36,7 @@
 
 #ifdef TERMES_WITH_DDS
 #include "termes/coordinator_node/CoordinatorNode.hpp"
+#include "termes/dashboard/Dashboard.hpp"
 #include "termes/dds/Participant.hpp"
 #include "termes/robot_agent/Agent.hpp"
 #include "termes/world_node/Launch.hpp"
@@ -390,6 +391,28 @@ int run_sim(SimArgs args, bool tree_given) {
 
 #ifdef TERMES_WITH_DDS
 /// --domain, --profile, --max-seconds and --partition of every fleet node.
+/// --http and --http-token (the live dashboard, termes::dashboard). A bad
+/// address is a parse error, so exit status 2 with its reason.
+void add_http_options(CLI::App* app, std::string& address, std::string& token) {
+  app->add_option("--http", address,
+                  "Serve the live dashboard at HOST:PORT (e.g. 127.0.0.1:8080; HOST defaults to "
+                  "127.0.0.1)")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            try {
+              termes::dashboard::parse_http_address(value);
+              return std::string();
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+          },
+          "HOST:PORT"));
+  app->add_option("--http-token", token,
+                  std::string("Token that lets the dashboard pause and resume the build "
+                              "(Authorization: Bearer TOKEN); default $") +
+                      termes::dashboard::kTokenVariable + "; none = read-only");
+}
+
 void add_node_options(CLI::App* app, termes::dds::NodeOptions& node) {
   app->add_option("--domain", node.domain, "DDS domain id")
       ->check(CLI::Range(0u, termes::dds::kMaxDomainId))
@@ -620,6 +643,8 @@ int main(int argc, char** argv) {
   coordc->add_option("--schedule", coord_options.schedule,
                      "Write the issued events as a checked termes-schedule/1 file");
   add_node_options(coordc, coord_options.node);
+  std::string coord_http;
+  add_http_options(coordc, coord_http, coord_options.http_token);
   add_security_options(coordc, coord_options.node, "coordinator");
 
   robot_agent::AgentOptions agent_options;
@@ -662,6 +687,7 @@ int main(int argc, char** argv) {
   launchc->add_option("--schedule", launch_schedule,
                       "Passed to the coordinator: write the checked schedule here");
   add_node_options(launchc, launch_options.node);
+  add_http_options(launchc, launch_options.http, launch_options.http_token);
   launchc->add_flag("--secure", launch_options.secure,
                     "DDS Security for every node: with --security-dir, its files; without, a "
                     "fresh CA and identities for this launch only");
@@ -706,7 +732,10 @@ int main(int argc, char** argv) {
     if (*replayc) return render::run_replay(replay_input, replay_out);
 #ifdef TERMES_WITH_DDS
     if (*worldc) return world_node::run_world(world_options);
-    if (*coordc) return coordinator_node::run_coordinator(coord_options);
+    if (*coordc) {
+      if (!coord_http.empty()) coord_options.http = dashboard::parse_http_address(coord_http);
+      return coordinator_node::run_coordinator(coord_options);
+    }
     if (*agentc) {
       for (int32_t k = 0; k < agent_options.count; ++k)
         agent_options.node.robots.push_back(agent_options.first_id + k);

@@ -45,13 +45,13 @@ HttpAddress parse_http_address(std::string_view text) {
   HttpAddress a;
   if (text.find("://") != std::string_view::npos)
     throw std::invalid_argument(
-        fmt::format("--http \"{}\": give HOST:PORT without a scheme, e.g. 127.0.0.1:8080", shown));
+        fmt::format("\"{}\": give HOST:PORT without a scheme, e.g. 127.0.0.1:8080", shown));
   std::string_view host, port = text;
   if (!text.empty() && text.front() == '[') {
     const auto close = text.find(']');
     if (close == std::string_view::npos || close + 1 >= text.size() || text[close + 1] != ':')
       throw std::invalid_argument(
-          fmt::format("--http \"{}\": expected [IPV6]:PORT, e.g. [::1]:8080", shown));
+          fmt::format("\"{}\": expected [IPV6]:PORT, e.g. [::1]:8080", shown));
     host = text.substr(1, close - 1);
     port = text.substr(close + 2);
   } else if (const auto colon = text.rfind(':'); colon != std::string_view::npos) {
@@ -59,21 +59,21 @@ HttpAddress parse_http_address(std::string_view text) {
     port = text.substr(colon + 1);
     if (host.find(':') != std::string_view::npos)
       throw std::invalid_argument(
-          fmt::format("--http \"{}\": write an IPv6 address in brackets, e.g. [::1]:8080", shown));
+          fmt::format("\"{}\": write an IPv6 address in brackets, e.g. [::1]:8080", shown));
   }
   unsigned value = 0;
   const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
   if (port.empty() || ec != std::errc() || end != port.data() + port.size() || value > 65535)
     throw std::invalid_argument(fmt::format(
-        "--http \"{}\": the port must be a number from 0 to 65535 (e.g. 127.0.0.1:8080)", shown));
+        "\"{}\": the port must be a number from 0 to 65535 (e.g. 127.0.0.1:8080)", shown));
   a.port = static_cast<uint16_t>(value);
   if (host == "localhost") host = "127.0.0.1";
   if (!host.empty()) {
     error_code bad;
     const auto address = asio::ip::make_address(std::string(host), bad);
     if (bad)
-      throw std::invalid_argument(fmt::format(
-          "--http \"{}\": \"{}\" is not a numeric IP address (or localhost)", shown, host));
+      throw std::invalid_argument(
+          fmt::format("\"{}\": \"{}\" is not a numeric IP address (or localhost)", shown, host));
     a.host = address.to_string();
   }
   return a;

@@ -1,7 +1,9 @@
 #include "termes/coordinator_node/CoordinatorNode.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -11,6 +13,7 @@
 #include <sys/resource.h>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "termes/coordinator/Build.hpp"
 #include "termes/core/InputError.hpp"
@@ -42,6 +45,10 @@ constexpr int kExitUnfinished = 4;
 /// How long a fresh build waits, after the first robot appears, for the
 /// others.
 constexpr auto kGather = 500ms;
+
+/// How often the dashboard gets a new snapshot, at most (more often than a
+/// person can follow is only work).
+constexpr auto kDashboardPeriod = 100ms;
 
 /// A failure that ends the node with an exit status and one stderr line.
 struct Stop {
@@ -120,6 +127,7 @@ class CoordinatorNode {
     start_wall_ = Clock::now();
     fmt::print(stderr, "termes coordinator: {} operations on a {}x{} workspace, domain {}\n",
                plan_operations_, target_.rows(), target_.cols(), options_.node.domain);
+    open_dashboard();
     start();
     give_up_ = build_->now() + max_ticks();
     while (true) {
@@ -142,6 +150,7 @@ class CoordinatorNode {
         continue;
       }
       if (build_->robots_active() == 0) continue;  // wait for robots
+      if (paused_) continue;                       // the dashboard paused the build
       if (build_->now() > give_up_)
         throw Stop{
             kExitInternal,
@@ -198,6 +207,7 @@ class CoordinatorNode {
                  c.robot, c.why, at, c.silent_seconds);
       lost_.insert(c.robot);
       detections_.push_back(c.silent_seconds);
+      note_loss(c.robot, c.why);
     }
     for (const auto& m : results_.take()) {
       const auto r = dds::from_wire(m, grid);
@@ -213,6 +223,7 @@ class CoordinatorNode {
       rtt_ms_.push_back(
           std::chrono::duration<double, std::milli>(Clock::now() - it->second.sent).count());
     }
+    push_dashboard(dashboard_dirty_.exchange(false));
   }
 
   // ---- start ----
@@ -282,7 +293,9 @@ class CoordinatorNode {
     joiners_.clear();
     offset_ = world_->tick - build_->now();
     started_ = true;
+    index_plan();
     publish_progress();
+    push_dashboard(true);
   }
 
   /// For a restarted coordinator: the plan's actions that have not
@@ -399,6 +412,7 @@ class CoordinatorNode {
       pose_[e.robot] = timed.after;
       seconds = std::max(seconds, timed.seconds);
       outstanding_[e.robot] = {a, e, Clock::now(), std::nullopt};
+      note_issued(e);
       if (!assignments_.write(dds::to_wire(a, g)))
         throw Stop{kExitInternal,
                    fmt::format("Fast DDS refused assignment {} of robot {}", seq, e.robot)};
@@ -448,7 +462,10 @@ class CoordinatorNode {
         const ScheduleEvent& e = o.event;
         if (e.action == RobotAction::Enter || e.action == RobotAction::Move) cell_[robot] = e.cell;
         if (e.action == RobotAction::Exit) cell_[robot] = kOffGrid;
-        if (e.action == RobotAction::Place || e.action == RobotAction::Remove) ++operations_;
+        if (e.action == RobotAction::Place || e.action == RobotAction::Remove) {
+          ++operations_;
+          credit(robot);
+        }
       } else if (o.status == dds::ActionStatus::Failed) {
         fmt::print(stderr,
                    "termes coordinator: robot {} failed assignment {} (tick {}); replanning\n",
@@ -491,15 +508,19 @@ class CoordinatorNode {
       pose_.erase(id);
     }
     reassigned_ += static_cast<int64_t>(lost_.size());
+    const std::set<int32_t> gone = lost_;
     lost_.clear();
     needs_resume_ = false;
     build_->resume(world_->heights, team);
+    note_resumption(gone, team);
+    index_plan();
     ops_at_resume_ = operations_;
     offset_ = world_->tick - build_->now();
     give_up_ = build_->now() + max_ticks();
     fmt::print(stderr, "termes coordinator: resumed at tick {} with {} robots ({} resumptions)\n",
                world_->tick, team.size(), build_->resumptions());
     publish_progress();
+    push_dashboard(true);
   }
 
   /// The world has settled every tick published.
@@ -512,16 +533,240 @@ class CoordinatorNode {
     dds::BuildProgress p;
     p.coordinator = options_.coordinator_id;
     p.operations_done = operations_;
-    // What is done plus what the plan being executed still holds.
-    const int64_t total = build_->resumptions()
-                              ? ops_at_resume_ + build_->current_plan().operations()
-                              : plan_operations_;
-    p.operations_total = std::max(total, operations_);
+    p.operations_total = operations_total();
     p.tick = std::max<int64_t>(0, build_->now() + offset_);
     p.robots_active = build_->robots_active();
     p.reassignments = reassigned_ + build_->stats().reassignments;
     p.finished = build_->finished();
     progress_.write(dds::to_wire(p));
+  }
+
+  /// What is done plus what the plan being executed still holds.
+  int64_t operations_total() const {
+    if (!build_) return plan_operations_;
+    const int64_t total = build_->resumptions()
+                              ? ops_at_resume_ + build_->current_plan().operations()
+                              : plan_operations_;
+    return std::max(total, operations_);
+  }
+
+  // ---- the live dashboard (termes::dashboard; no DDS in it) ----
+
+  void open_dashboard() {
+    if (!options_.http) return;
+    dashboard::DashboardOptions o;
+    o.address = *options_.http;
+    o.token = dashboard::token_from(options_.http_token);
+    o.title = std::filesystem::path(options_.input).filename().string();
+    try {
+      dashboard_ = std::make_unique<dashboard::DashboardServer>(o);
+    } catch (const std::system_error& e) {
+      throw Stop{kExitBadInput, fmt::format("--http: {}", e.what())};
+    }
+    const auto control = [this](bool pause) {
+      return [this, pause](const nlohmann::json&) {
+        const bool changed = paused_.exchange(pause) != pause;
+        if (changed) {
+          const std::string text =
+              pause ? "paused from the dashboard: no new ticks are issued; robots wait"
+                    : "resumed from the dashboard";
+          dashboard_->record({{"kind", "control"}, {"tick", shown_tick_.load()}, {"text", text}});
+          fmt::print(stderr, "termes coordinator: {}\n", text);
+          dashboard_dirty_ = true;
+        }
+        return nlohmann::json{{"paused", pause},
+                              {"changed", changed},
+                              {"text", changed ? (pause ? "paused" : "resumed")
+                                               : (pause ? "already paused" : "not paused")}};
+      };
+    };
+    dashboard_->add_command("pause", control(true));
+    dashboard_->add_command("resume", control(false));
+    fmt::print(stderr, "termes coordinator: dashboard at {} ({})\n", dashboard_->url(),
+               o.token.empty() ? "read-only: no --http-token or TERMES_HTTP_TOKEN"
+                               : "pause and resume with the token");
+    push_dashboard(true);
+  }
+
+  /// Per cell, the trips of the plan being executed, in plan order, and the
+  /// task of each: the k-th block action issued on a cell is the cell's
+  /// k-th trip, since the task graph orders every two writes of a cell.
+  void index_plan() {
+    const auto& g = build_->graph();
+    const auto cells = static_cast<size_t>(grid_of(target_).cells());
+    cell_trips_.assign(cells, {});
+    cell_ops_issued_.assign(cells, 0);
+    trip_task_.assign(g.trips.size(), -1);
+    for (size_t t = 0; t < g.tasks.size(); ++t)
+      for (int32_t k = 0; k < g.tasks[t].trip_count; ++k)
+        trip_task_[static_cast<size_t>(g.tasks[t].first_trip + k)] = static_cast<int32_t>(t);
+    for (size_t j = 0; j < g.trips.size(); ++j)
+      cell_trips_[static_cast<size_t>(g.trips[j].cell)].push_back(static_cast<int64_t>(j));
+  }
+
+  std::string cell_name(int32_t cell) const {
+    if (cell < 0) return "the reservoir";
+    const auto cols = static_cast<int32_t>(target_.cols());
+    return fmt::format("({}, {})", cell / cols, cell % cols);
+  }
+
+  /// What the dashboard says of an event just issued to its robot.
+  void note_issued(const ScheduleEvent& e) {
+    if (!dashboard_) return;
+    Board& b = board_[e.robot];
+    b.pending_task = -1;
+    switch (e.action) {
+      case RobotAction::Enter:
+        b.doing = fmt::format("enter at {}{}", cell_name(e.cell), e.carry ? " with a block" : "");
+        break;
+      case RobotAction::Move: b.doing = "move to " + cell_name(e.cell); break;
+      case RobotAction::Exit: b.doing = "exit"; break;
+      case RobotAction::Place:
+      case RobotAction::Remove: {
+        const auto cell = static_cast<size_t>(e.cell);
+        if (cell < cell_trips_.size()) {
+          auto& n = cell_ops_issued_[cell];
+          if (n < cell_trips_[cell].size())
+            b.pending_task = trip_task_[static_cast<size_t>(cell_trips_[cell][n])];
+          ++n;
+        }
+        b.doing = fmt::format("{} on {}", e.action == RobotAction::Place ? "place" : "remove",
+                              cell_name(e.cell));
+        break;
+      }
+      default: b.doing.clear();
+    }
+  }
+
+  /// A block action of `robot` is done: it counts for the robot and its task.
+  void credit(int32_t robot) {
+    if (!dashboard_) return;
+    Board& b = board_[robot];
+    ++b.operations;
+    if (b.pending_task >= 0) {
+      b.task = b.pending_task;
+      b.tasks.insert({build_->resumptions(), b.task});
+    }
+  }
+
+  void note_loss(int32_t robot, const std::string& why) {
+    if (!dashboard_) return;
+    Board& b = board_[robot];
+    b.lost = true;
+    const auto at = cell_.find(robot);
+    const int32_t cell = at == cell_.end() ? kOffGrid : at->second;
+    const std::string text =
+        cell != kOffGrid ? fmt::format("robot {} lost ({}) on {}, mid-trip; last doing: {}", robot,
+                                       why, cell_name(cell), b.doing.empty() ? "nothing" : b.doing)
+                         : fmt::format("robot {} lost ({}) in the reservoir", robot, why);
+    dashboard_->record({{"kind", "lost"},
+                        {"tick", world_ ? world_->tick : 0},
+                        {"robot", robot},
+                        {"why", why},
+                        {"text", text}});
+    b.doing.clear();
+    push_dashboard(true);
+  }
+
+  /// The build resumed without `gone`: their unfinished work went back to
+  /// the ready set, and the robots left take it from there. The first of
+  /// them to act on a cell the lost robot was heading for is not known
+  /// here (the core plans trips whole), so the event names the team.
+  void note_resumption(const std::set<int32_t>& gone,
+                       const std::vector<std::pair<int32_t, int32_t>>& team) {
+    if (!dashboard_ || gone.empty()) return;
+    std::vector<int32_t> left;
+    for (const auto& m : team) left.push_back(m.first);
+    std::vector<int32_t> lost(gone.begin(), gone.end());
+    const auto list = [](const std::vector<int32_t>& ids) {
+      std::string out;
+      for (const int32_t id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
+      return out.empty() ? std::string("nobody") : out;
+    };
+    for (const int32_t id : lost) {
+      const Board& b = board_[id];
+      const std::string task =
+          b.task >= 0 ? fmt::format(" (its last task was {})", b.task) : std::string();
+      dashboard_->record(
+          {{"kind", "reassigned"},
+           {"tick", world_ ? world_->tick : 0},
+           {"robot", id},
+           {"to", left},
+           {"text", fmt::format("robot {} left{}: its unfinished work went back to the ready set "
+                                "and the build resumed with robots {}; {} of {} operations to go",
+                                id, task, list(left), operations_total() - operations_,
+                                operations_total())}});
+    }
+  }
+
+  /// Sends the dashboard the build as it stands, at most every
+  /// kDashboardPeriod unless `force`.
+  void push_dashboard(bool force) {
+    if (!dashboard_) return;
+    const auto now = Clock::now();
+    if (!force && now - dashboard_pushed_ < kDashboardPeriod) return;
+    dashboard_pushed_ = now;
+    using nlohmann::json;
+    const auto cells = static_cast<size_t>(grid_of(target_).cells());
+    const HeightMap& shown = world_ ? world_->heights : plan_start_;
+    json s;
+    const bool finished = build_ && build_->finished() && world_done();
+    s["phase"] = finished                                 ? "finished"
+                 : !started_                              ? "waiting for the world and robots"
+                 : paused_                                ? "paused"
+                 : build_ && build_->robots_active() == 0 ? "waiting for robots"
+                                                          : "building";
+    s["paused"] = paused_.load();
+    s["finished"] = finished;
+    s["rows"] = target_.rows();
+    s["cols"] = target_.cols();
+    s["tick"] = world_ ? world_->tick : 0;
+    shown_tick_ = world_ ? world_->tick : 0;
+    s["heights"] = std::vector<int32_t>(shown.data(), shown.data() + cells);
+    s["target"] = std::vector<int32_t>(target_.data(), target_.data() + cells);
+    s["operations_done"] = operations_;
+    s["operations_total"] = operations_total();
+    s["robots_active"] = build_ ? build_->robots_active() : 0;
+    s["reassignments"] = reassigned_ + (build_ ? build_->stats().reassignments : 0);
+    s["resumptions"] = build_ ? build_->resumptions() : 0;
+    std::set<int32_t> ids(members_.begin(), members_.end());
+    for (const auto& [id, e] : roster_.entries()) ids.insert(id);
+    for (const auto& [id, b] : board_) ids.insert(id);
+    json robots = json::array();
+    for (const int32_t id : ids) {
+      const auto* e = roster_.find(id);
+      const Board* b = board_.count(id) ? &board_.at(id) : nullptr;
+      int32_t cell = e ? e->status.cell : kOffGrid;
+      bool carrying = e && e->status.carrying;
+      if (world_)
+        for (const auto& r : world_->robots)
+          if (r.robot == id) {
+            cell = r.cell;
+            carrying = r.carrying;
+          }
+      const bool member = members_.count(id) > 0;
+      const bool alive = e && e->alive;
+      std::string state = !alive || (b && b->lost && !member) ? "lost"
+                          : member ? (cell != kOffGrid ? "on the grid" : "in the reservoir")
+                          : joiners_.count(id) ? "joining"
+                                               : "not in the build";
+      const char* health = !e                                               ? "unknown"
+                           : e->status.health == dds::RobotHealth::Ok       ? "ok"
+                           : e->status.health == dds::RobotHealth::Degraded ? "degraded"
+                                                                            : "failed";
+      robots.push_back({{"id", id},
+                        {"state", state},
+                        {"cell", cell},
+                        {"carrying", carrying},
+                        {"health", health},
+                        {"sequence", e ? e->status.sequence : 0},
+                        {"operations", b ? b->operations : 0},
+                        {"tasks", b ? static_cast<int64_t>(b->tasks.size()) : 0},
+                        {"task", b ? b->task : -1},
+                        {"doing", b && member ? b->doing : std::string()}});
+    }
+    s["robots"] = std::move(robots);
+    dashboard_->publish(std::move(s));
   }
 
   // The build as one schedule, judged by the independent checker before
@@ -555,6 +800,10 @@ class CoordinatorNode {
   int summary() {
     write_schedule_file();
     publish_progress();
+    if (dashboard_) {
+      push_dashboard(true);
+      dashboard_->flush(1000ms);  // let the open pages see the end
+    }
     const double wall = std::chrono::duration<double>(Clock::now() - start_wall_).count();
     const int64_t ticks = last_tick_ < 0 ? 0 : last_tick_ + 1 - first_tick_;
     // Every thread of the process, Fast DDS's included.
@@ -627,6 +876,26 @@ class CoordinatorNode {
   std::vector<double> rtt_ms_;
   std::vector<double> detections_;
   uint64_t refused_ = 0;
+
+  /// What the dashboard shows of one robot beyond its state sample.
+  struct Board {
+    int64_t operations = 0;                       ///< block actions done
+    std::set<std::pair<int64_t, int32_t>> tasks;  ///< (resumption, task) it acted in
+    int32_t task = -1;                            ///< of its last block action done
+    int32_t pending_task = -1;                    ///< of the block action in flight
+    std::string doing;                            ///< its last assignment, in words
+    bool lost = false;
+  };
+  std::map<int32_t, Board> board_;
+  std::vector<std::vector<int64_t>> cell_trips_;  ///< per cell: its trips, in plan order
+  std::vector<size_t> cell_ops_issued_;           ///< per cell: block actions issued
+  std::vector<int32_t> trip_task_;
+  Clock::time_point dashboard_pushed_{};
+  std::atomic<bool> paused_{false};           ///< set from the dashboard's thread
+  std::atomic<bool> dashboard_dirty_{false};  ///< a command changed something to show
+  std::atomic<int64_t> shown_tick_{0};
+  /// Last, so that it stops (and its commands with it) before the rest goes.
+  std::unique_ptr<dashboard::DashboardServer> dashboard_;
 };
 
 }  // namespace

@@ -284,6 +284,11 @@ int run_launch(const LaunchOptions& o, const std::string& self) {
   std::vector<std::string> coordinator_args = {"coordinator", o.input};
   coordinator_args.insert(coordinator_args.end(), o.coordinator_args.begin(),
                           o.coordinator_args.end());
+  // The live dashboard. Its token goes by the environment (as
+  // dashboard::kTokenVariable), which ps does not show; the coordinator is
+  // the last child started, so no other node inherits it.
+  if (!o.http.empty()) coordinator_args.insert(coordinator_args.end(), {"--http", o.http});
+  if (!o.http_token.empty()) ::setenv("TERMES_HTTP_TOKEN", o.http_token.c_str(), 1);
   children.push_back({"coordinator", -1, dir + "/coordinator.out", {}});
   children.back().pid = spawn(self, with(coordinator_args), children.back().out);
   Child* coordinator = &children.back();

@@ -1,8 +1,10 @@
 #pragma once
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "termes/dashboard/Dashboard.hpp"
 #include "termes/dds/Node.hpp"
 #include "termes/planner/TaskGraph.hpp"
 #include "termes/robot_agent/ActionTimes.hpp"
@@ -28,6 +30,12 @@ struct CoordinatorNodeOptions {
   /// after the schedule checker has passed them, when the whole build ran
   /// under this coordinator with no robot lost.
   std::string schedule;
+  /// If set, serve the live dashboard here (termes::dashboard): the world's
+  /// heights, the robots, tasks, progress and reassignment events.
+  std::optional<dashboard::HttpAddress> http;
+  /// The dashboard's token for POST /api/pause and /api/resume; empty: read
+  /// TERMES_HTTP_TOKEN, and if that is empty too, the dashboard is read-only.
+  std::string http_token;
 };
 
 /// termes coordinator: plans the input (or checks the given plan), waits
@@ -40,6 +48,9 @@ struct CoordinatorNodeOptions {
 /// world's heights with the robots left; a restarted coordinator resumes
 /// the same way from the world state, continuing each robot's sequence
 /// numbers. Prints one summary line on stdout when the target stands.
+/// With `http`, it also serves the live dashboard, where a client with the
+/// token can pause the issuing of new ticks (the tick in flight completes;
+/// robots wait in place) and resume it.
 /// Exit status: 0 built; 2 bad input (or a world of another size); 3
 /// internal error (an illegal plan, a rejected tick, a wrong final
 /// structure); 4 stopped or out of time before the build was done.

@@ -23,6 +23,11 @@ struct LaunchOptions {
   /// temporary folder, gone when the launch ends.
   bool secure = false;
   std::string make_certs;  ///< deploy/security/make-certs.sh; empty = the source tree's
+  /// The coordinator serves the live dashboard here (--http HOST:PORT), if set.
+  std::string http;
+  /// Passed to the coordinator in its environment (TERMES_HTTP_TOKEN), never
+  /// on its command line; empty: the coordinator reads that variable itself.
+  std::string http_token;
 };
 
 /// termes launch: a whole fleet on this host, as separate processes of
