@@ -60,7 +60,7 @@ std::optional<std::string> Chromium::find() {
   return std::nullopt;
 }
 
-Chromium::Chromium(const std::string& binary) {
+Chromium::Chromium(const std::string& binary, const std::string& resolver_rules) {
   signal(SIGPIPE, SIG_IGN);  // a browser that died must fail the test, not kill it
   std::string tmpl = (std::filesystem::temp_directory_path() / "termes-chromium-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) fail("mkdtemp");
@@ -86,7 +86,7 @@ Chromium::Chromium(const std::string& binary) {
       "--disable-sync", "--disable-extensions", "--disable-dev-shm-usage", "--mute-audio",
       // Nothing resolves and nothing is proxied anywhere real:
       // a page that tried to fetch would fail, and be seen to.
-      "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9",
+      "--host-resolver-rules=" + resolver_rules, "--proxy-server=127.0.0.1:9",
       "--window-size=1280,900", "--user-data-dir=" + profile_.string(), "--remote-debugging-pipe",
       "about:blank"};
   std::vector<char*> argv;

@@ -22,7 +22,11 @@ class Chromium {
   /// google-chrome) on the PATH; nullopt when there is none.
   static std::optional<std::string> find();
 
-  explicit Chromium(const std::string& binary);
+  /// `resolver_rules` is Chromium's --host-resolver-rules: by default every
+  /// name, IP literals included, resolves to nothing; the dashboard's tests
+  /// add ", EXCLUDE 127.0.0.1" to reach their loopback server.
+  explicit Chromium(const std::string& binary,
+                    const std::string& resolver_rules = "MAP * ~NOTFOUND");
   ~Chromium();
   Chromium(const Chromium&) = delete;
   Chromium& operator=(const Chromium&) = delete;
