@@ -23,11 +23,10 @@ test: build
 # Taj Mahal at a time-scale that takes about a minute; the schedule it issued
 # is checked, replayed and drawn.
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer
-# (issue 7). Leaks in Fast DDS and fontconfig, which are not ours, are
-# suppressed by name in deploy/sanitizers/lsan.supp; the test preset turns
-# off new-delete-type-mismatch, which only Fast DDS's own code trips. Not in
-# .ci/run yet: one fleet test still crashes inside Fast DDS under ASan (see
-# issue 7's note).
+# (issue 7; .ci/run runs it after `make test`). Leaks in Fast DDS and
+# fontconfig, which are not ours, are suppressed by name in
+# deploy/sanitizers/lsan.supp; the test preset turns off
+# new-delete-type-mismatch, which only Fast DDS's own code trips.
 test-asan: deps
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
