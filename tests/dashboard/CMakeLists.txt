@@ -20,7 +20,7 @@ target_include_directories(termes_dashboard_browser_tests PRIVATE ${CMAKE_CURREN
 gtest_discover_tests(termes_dashboard_browser_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS browser TIMEOUT 180)
 
-# A DDS fleet whose coordinator serves the dashboard (domain offsets 40, 41).
+# A DDS fleet whose coordinator serves the dashboard (domain offsets 40 to 42).
 if(TERMES_WITH_DDS AND TARGET termes::coordinator_node)
   add_executable(termes_dashboard_fleet_tests test_dashboard_fleet.cpp
     ${PROJECT_SOURCE_DIR}/tests/render/Chromium.cpp)

@@ -1,9 +1,11 @@
 // The dashboard of a real DDS fleet: termes world, agents and a coordinator
 // with --http as separate processes on the loopback profile (domain offsets
-// 40 and 41). Its /api/state shows the build's progress live; a pause
+// 40 to 42). Its /api/state shows the build's progress live; a pause
 // without the token changes nothing, with it the world stops advancing
 // until resume; the page in headless Chromium shows the heights and robots
 // of the paused state; the stream's last document is the finished target.
+// A killed agent's robot shows as lost, and its work as reassigned to the
+// robots left (offset 42).
 // Bad --http values are exit status 2, and termes launch passes --http on.
 #include <gtest/gtest.h>
 
@@ -233,6 +235,67 @@ TEST_F(FleetDashboard, ServesLiveProgressPausesWithTheTokenAndEndsOnTheTarget) {
   }
   EXPECT_EQ(done_by_robots, plan.operations());
   world.signal(SIGTERM);
+}
+
+TEST_F(FleetDashboard, ALostRobotShowsAsLostAndItsWorkAsReassigned) {
+  const std::string input = kData + "/cube_3x3x3.txt";
+  const auto args = common(42);
+  const auto with = [&](std::vector<std::string> a) {
+    a.insert(a.end(), args.begin(), args.end());
+    return a;
+  };
+  NodeProcess& world = start("world", with({"world", input}));
+  std::vector<NodeProcess*> agents;
+  for (int k = 0; k < 3; ++k)
+    agents.push_back(&start(
+        fmt::format("agent{}", k),
+        with({"agent", "--id", std::to_string(k), "--count", "1", "--time-scale", "0.006"})));
+  NodeProcess& coordinator =
+      start("coordinator", with({"coordinator", input, "--http", "127.0.0.1:0"}));
+  const auto port = dashboard_port(coordinator);
+  ASSERT_TRUE(port) << coordinator.err();
+  ASSERT_TRUE(dds::test::eventually(
+      [&] {
+        const auto s = state(*port);
+        return s && s->at("state").value("operations_done", 0) >= 3;
+      },
+      40s))
+      << coordinator.err();
+  agents[1]->signal(SIGKILL);
+  std::optional<json> doc;
+  const auto has = [&](const std::string& kind) {
+    for (const auto& e : doc->at("events"))
+      if (e.value("kind", "") == kind && e.value("robot", -1) == 1) return true;
+    return false;
+  };
+  ASSERT_TRUE(dds::test::eventually(
+      [&] {
+        doc = state(*port);
+        return doc && has("lost") && has("reassigned");
+      },
+      20s))
+      << coordinator.err();
+  for (const auto& e : doc->at("events"))
+    if (e.value("kind", "") == "reassigned") {
+      EXPECT_EQ(e["to"], json({0, 2}));
+      EXPECT_NE(e["text"].get<std::string>().find("resumed with robots 0, 2"), std::string::npos)
+          << e["text"];
+    }
+  const json& s = doc->at("state");
+  EXPECT_GE(s["reassignments"].get<int64_t>(), 1);
+  EXPECT_GE(s["resumptions"].get<int64_t>(), 1);
+  bool listed = false;
+  for (const auto& r : s["robots"])
+    if (r["id"] == 1) {
+      listed = true;
+      EXPECT_EQ(r["state"], "lost");
+    }
+  EXPECT_TRUE(listed);
+  // The others finish the build, and the last state says so.
+  ASSERT_EQ(coordinator.wait_for(60s), 0) << coordinator.err();
+  world.signal(SIGTERM);
+  EXPECT_EQ(world.wait_for(20s), 0);
+  EXPECT_NE(world.out().find("target=reached"), std::string::npos) << world.out();
 }
 
 TEST_F(FleetDashboard, ABadHttpAddressIsExitStatusTwo) {

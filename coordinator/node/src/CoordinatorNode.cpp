@@ -512,9 +512,9 @@ class CoordinatorNode {
     lost_.clear();
     needs_resume_ = false;
     build_->resume(world_->heights, team);
+    ops_at_resume_ = operations_;
     note_resumption(gone, team);
     index_plan();
-    ops_at_resume_ = operations_;
     offset_ = world_->tick - build_->now();
     give_up_ = build_->now() + max_ticks();
     fmt::print(stderr, "termes coordinator: resumed at tick {} with {} robots ({} resumptions)\n",
