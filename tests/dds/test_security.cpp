@@ -1,7 +1,7 @@
 // DDS Security (issue 7 part 4) over a real Fast DDS with the builtin
 // PKI-DH, Access-Permissions and AES-GCM-GMAC plugins: certificates from
 // deploy/security/make-certs.sh, loopback participants on domains of their
-// own. Every "never received" below is paired with a positive control on
+// own (offsets 50 to 54). Every "never received" below is paired with a positive control on
 // the same domain and partition that must be received first, so a test
 // cannot pass because nothing works at all.
 #include <gtest/gtest.h>
@@ -129,7 +129,7 @@ constexpr uint64_t kGood = 11, kRogue = 666;
 // of the fleet's, and nothing it writes reaches the fleet, while the
 // fleet's own coordinator and robot talk to each other on the same domain.
 TEST_F(Security, ParticipantsWithoutAValidCertificateCannotJoin) {
-  const uint32_t kOffset = 40;
+  const uint32_t kOffset = 50;
   const auto start = Clock::now();
   Participant coordinator(secure(kOffset, "coordinator"));
   Participant robot(secure(kOffset, "agent-0-0", {0}));
@@ -221,7 +221,7 @@ TEST_F(Security, ParticipantsWithoutAValidCertificateCannotJoin) {
 // reaches the coordinator's reader but is dropped by the key check, while
 // robot 0's own state from the same writer is delivered.
 TEST_F(Security, ARobotCannotPublishAnotherRobotsState) {
-  const uint32_t kOffset = 41;
+  const uint32_t kOffset = 51;
   {
     Participant claims(secure(kOffset, "agent-0-0", {1}));  // robot 1's partition
     EXPECT_THROW(claims.writer<wire::RobotState_>(), DdsError);
@@ -253,7 +253,7 @@ TEST_F(Security, ARobotCannotPublishAnotherRobotsState) {
 // signed) permissions is refused at creation, since the grant names
 // another subject.
 TEST_F(Security, ARobotCannotPublishAssignments) {
-  const uint32_t kOffset = 42;
+  const uint32_t kOffset = 52;
   Participant robot(secure(kOffset, "agent-0-0", {0}));
   EXPECT_THROW(robot.writer<wire::Assignment_>(), DdsError);
   EXPECT_THROW(robot.writer<wire::WorldState_>(), DdsError);
@@ -276,7 +276,7 @@ TEST_F(Security, AMissingFileIsNamed) {
   EXPECT_EQ(world.wait_for(20s), 2) << world.err();
   EXPECT_NE(world.err().find((root_ / "nowhere" / "ca.pem").string()), std::string::npos)
       << world.err();
-  ParticipantOptions o = secure(43, "agent-1-1", {1});
+  ParticipantOptions o = secure(53, "agent-1-1", {1});
   o.security->private_key = (root_ / "nowhere.pem").string();
   try {
     Participant p(o);
@@ -299,7 +299,7 @@ TEST_F(Security, TheSecureFleetCompletesABuild) {
       TERMES_EXE,
       {"launch", input, "--robots", "3", "--agents", "3", "--time-scale", "0", "--secure",
        "--schedule", schedule.string(), "--profile", "loopback", "--domain",
-       std::to_string(test_domain(44)), "--partition", test_partition(), "--max-seconds", "60"},
+       std::to_string(test_domain(54)), "--partition", test_partition(), "--max-seconds", "60"},
       out.string(), err.string());
   ASSERT_EQ(launch.wait_for(100s), 0) << launch.out() << launch.err();
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
