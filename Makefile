@@ -4,7 +4,7 @@ PRESET ?= $(if $(CI),ci,release)
 JOBS   ?= $(shell nproc)
 BIN     = build/$(PRESET)/cli/termes
 
-.PHONY: deps configure build test test-asan test-tsan fuzz demo bench docs clean format
+.PHONY: deps configure build test test-asan test-tsan reliability soak fuzz demo bench docs clean format
 
 deps:
 	@./deploy/install-deps.sh
@@ -31,6 +31,22 @@ test-asan: deps
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
 	LSAN_OPTIONS=suppressions=$(CURDIR)/deploy/sanitizers/lsan.supp ctest --preset asan -j $(JOBS)
+
+# The fault-injection tests (tests/faults, label `faults`: lost packets, a
+# partition, SIGKILLs of agents, coordinator and world; the network ones
+# need root), then the README's "Reliability and security" table, rewritten
+# from their results (build/$(PRESET)/reliability/*.txt), with the fuzzing
+# and ASan figures where those have been run. Not in CI: about 4 minutes.
+reliability: build
+	@ctest --test-dir build/$(PRESET) -L faults --output-on-failure; status=$$?; \
+	  ./deploy/reliability/table.sh build/$(PRESET) README.md; exit $$status
+
+# The soak test (issue 7 part 6; not in CI): 64 robots building random
+# structures one after another for SOAK_SECONDS (default 600), RSS and CPU
+# of every process sampled every 10 s into build/$(PRESET)/reliability/soak.csv.
+soak: build
+	./tests/faults/soak.sh $(BIN) build/$(PRESET)/tests/faults/termes_fault_check \
+	  build/$(PRESET)/reliability
 
 # Fuzzing (issue 7): builds the libFuzzer targets (the fuzz preset, clang)
 # and runs each for FUZZ_SECONDS (default 60) on a copy of its seed corpus;
