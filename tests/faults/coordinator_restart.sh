@@ -59,5 +59,5 @@ record wall_seconds "$(secs "$begin" "$end")"
 check_world "$input"
 blocks=$(value_of "$dir/check.out" journal_blocks)
 [ "$blocks" = "$want" ] || die "the world applied $blocks block actions; the plan has $want: work redone or lost"
-finish passed "killed at ticks ${at[*]}; first action after restart in ${resume[*]} s; $blocks block actions = plan's $want; built in $(secs "$begin" "$end") s"
+finish passed "killed at ticks $(IFS=,; echo "${at[*]}"); building again $(IFS=,; echo "${resume[*]}") s after each restart; $blocks block actions = the plan's $want; built in $(secs "$begin" "$end") s"
 echo "coordinator_restart: passed"

@@ -34,11 +34,16 @@ record loss_percent 10
 record delay_ms 50
 record jitter_ms 50
 link_stats
+[ "$(grep -m1 '^packets_dropped=' "$result_file.tmp" | cut -d= -f2)" -gt 0 ] ||
+  die "the link dropped no packet: no loss was injected"
+
 record wall_seconds "$(secs "$begin" "$end")"
 for k in ticks operations robots_used robots_lost rtt_p50_ms rtt_p99_ms; do
   record "$k" "$(value_of "$dir/coordinator.out" $k)"
 done
 [ "$(value_of "$dir/coordinator.out" robots_used)" = 4 ] || die "not every robot across the link took part"
 check_world "$input"
-finish passed "built in $(secs "$begin" "$end") s; the link dropped $(grep -o "^packets_dropped=.*" "$result_file.tmp" | cut -d= -f2) packets, forwarded $(grep -o "^packets_forwarded=.*" "$result_file.tmp" | cut -d= -f2); rtt p50 $(value_of "$dir/coordinator.out" rtt_p50_ms) ms, p99 $(value_of "$dir/coordinator.out" rtt_p99_ms) ms; robots lost $(value_of "$dir/coordinator.out" robots_lost)"
+got() { grep -m1 "^$1=" "$result_file.tmp" | cut -d= -f2; }
+lost=$(got packets_dropped) sent=$(($(got packets_dropped) + $(got packets_forwarded)))
+finish passed "built in $(secs "$begin" "$end") s with $lost of $sent packets lost ($(awk -v l="$lost" -v s="$sent" 'BEGIN { printf "%.1f", 100 * l / s }') %); assignment round trip p50 $(got rtt_p50_ms) ms, p99 $(got rtt_p99_ms) ms; robots lost $(got robots_lost)"
 echo "packet_loss: passed"

@@ -65,12 +65,17 @@ for k in ticks operations robots_used robots_lost reassignments; do
 done
 # While cut off (from 3 s after the cut, when every tick they had answered
 # before it is settled, to the heal) the world applies nothing of theirs.
+# The cut was real: the link dropped what was sent across it meanwhile.
+link_stats
+[ "$(grep -m1 '^packets_cut_dropped=' "$result_file.tmp" | cut -d= -f2)" -gt 0 ] ||
+  die "the link dropped nothing while cut: no partition happened"
 check_world "$input" --robots 2,3 --quiet $((cut + 3000)) "$heal"
+
 # And they worked again after the heal.
 after=$(awk -v h="$heal" '($2 == 2 || $2 == 3) && $4 != "drop" && $8 > h' "$dir/world.json.journal" | wc -l)
 record partitioned_actions_after_heal "$after"
 [ "$after" -gt 0 ] || die "robots 2-3 did nothing after the heal"
 first=$(awk -v h="$heal" '($2 == 2 || $2 == 3) && $4 != "drop" && $8 > h { print $8; exit }' "$dir/world.json.journal")
 record resume_after_heal_s "$(secs "$heal" "$first")"
-finish passed "lost after $(secs "$cut" "$(stamp_of "$dir/coordinator.err" "robot 2 lost")") s; first action again $(secs "$heal" "$first") s after the heal; $after actions after it; built in $(secs "$begin" "$end") s"
+finish passed "robots 2-3 declared lost $(secs "$cut" "$(stamp_of "$dir/coordinator.err" "robot 2 lost")") s after the cut, their work reassigned; back at work $(secs "$heal" "$first") s after the heal ($after actions after it); built in $(secs "$begin" "$end") s"
 echo "partition: passed"

@@ -61,5 +61,5 @@ record journal_bytes_cut "$(cat "$dir"/world*.err | grep -o 'cut [0-9]* uncommit
 check_world "$input"
 blocks=$(value_of "$dir/check.out" journal_blocks)
 [ "$blocks" = "$want" ] || die "the world applied $blocks block actions; the plan has $want: a block lost or doubled"
-finish passed "killed at ticks ${at[*]}; first action after restart in ${resume[*]} s; $blocks block actions = plan's $want; built in $(secs "$begin" "$end") s"
+finish passed "killed at ticks $(IFS=,; echo "${at[*]}"); building again $(IFS=,; echo "${resume[*]}") s after each restart; $blocks block actions = the plan's $want; $(grep -m1 "^journal_bytes_cut=" "$result_file.tmp" | cut -d= -f2) journal bytes of a half-saved tick cut off; built in $(secs "$begin" "$end") s"
 echo "world_restart: passed"
