@@ -406,11 +406,13 @@ void add_http_options(CLI::App* app, std::string& address, std::string& token) {
               return std::string(e.what());
             }
           },
-          "HOST:PORT"));
+          ""))
+      ->type_name("HOST:PORT");
   app->add_option("--http-token", token,
                   std::string("Token that lets the dashboard pause and resume the build "
                               "(Authorization: Bearer TOKEN); default $") +
-                      termes::dashboard::kTokenVariable + "; none = read-only");
+                      termes::dashboard::kTokenVariable + "; none = read-only")
+      ->type_name("TOKEN");
 }
 
 void add_node_options(CLI::App* app, termes::dds::NodeOptions& node) {
