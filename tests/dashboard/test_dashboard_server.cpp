@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -262,6 +263,54 @@ TEST_F(DashboardServerTest, MalformedAndOversizedRequestsAreRefusedAndServingGoe
   // It is still serving, and still has the state.
   const json s = state();
   EXPECT_EQ(s["state"]["tick"], 5);
+}
+
+TEST_F(DashboardServerTest, RandomBytesNeverStopTheServer) {
+  start(kToken);
+  server_->publish(snapshot(3, 1));
+  std::mt19937 random(6);
+  for (int i = 0; i < 200; ++i) {
+    std::string junk(1 + random() % 600, '\0');
+    for (char& c : junk) c = static_cast<char>(random() % 256);
+    if (i % 2) junk = "GET /" + junk;  // half of them look like a start
+    HttpConnection c(port_);
+    c.send(junk + "\r\n\r\n");
+    c.response(200ms);  // whatever comes back, if anything
+  }
+  EXPECT_EQ(paused_, 0);
+  EXPECT_EQ(state()["state"]["tick"], 3);
+}
+
+TEST_F(DashboardServerTest, AnIdleOrHalfSentRequestIsDroppedAfterTheTimeout) {
+  start(kToken, {.idle_timeout = std::chrono::seconds(1)});
+  HttpConnection c(port_);
+  ASSERT_TRUE(c.send("GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n"));  // never finished
+  c.read_until("never comes", 4s);
+  EXPECT_TRUE(c.closed()) << "a half-sent request held its connection for 4 s";
+  EXPECT_TRUE(state().is_object());
+}
+
+TEST_F(DashboardServerTest, ConnectionsAreBoundedInNumber) {
+  start(kToken, {.max_connections = 3});
+  std::vector<std::unique_ptr<HttpConnection>> held;
+  for (int i = 0; i < 3; ++i) {
+    held.push_back(std::make_unique<HttpConnection>(port_));
+    ASSERT_TRUE(held.back()->send(http_request("GET", "/api/state")));
+    ASSERT_TRUE(held.back()->response()) << i;  // kept alive, still held
+  }
+  HttpConnection extra(port_);
+  extra.send(http_request("GET", "/api/state"));
+  extra.read_until("HTTP/1.1", 2s);
+  EXPECT_TRUE(extra.closed());
+  EXPECT_EQ(extra.received().find("200 OK"), std::string::npos);
+  held.clear();
+  bool served = false;
+  for (int attempt = 0; attempt < 100 && !served; ++attempt) {
+    const auto r = http_exchange(port_, http_request("GET", "/api/state"));
+    served = r && r->status == 200;
+    if (!served) std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(served);
 }
 
 TEST_F(DashboardServerTest, AForeignHostIsNotAnswered) {
