@@ -9,6 +9,14 @@
 if(NOT TERMES_WITH_DDS)
   return()
 endif()
+# Their bounds (run times, detection and resume waits) assume nodes at full
+# speed; under a sanitizer (make test-asan, test-tsan) they are several times
+# slower, so the fault tests run in ordinary builds only.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  message(STATUS "tests/faults: not registered in a sanitizer build")
+  return()
+endif()
+
 add_executable(termes_fault_check fault_check.cpp)
 target_link_libraries(termes_fault_check PRIVATE termes::world_node termes::planner termes::sim
   termes::core termes_warnings)
