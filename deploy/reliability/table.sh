@@ -40,6 +40,9 @@ trap 'rm -f "$table"' EXIT
       echo "| \`faults.$t\` | | | not run | not run |"
     fi
   done
+  f=$results/soak.txt  # make soak, when it has been run
+  [ -f "$f" ] && echo "| \`make soak\` | $(value "$f" injects | cell) | $(value "$f" holds | cell) | $(value "$f" result | cell) | $(value "$f" status) (seed $(value "$f" seed)) |"
+
   echo
   if [ "$fuzz" = - ]; then
     echo "Fuzzing: not in this table (\`make fuzz\` writes \`build/fuzz/stats.txt\`, which \`make reliability\` then adds)."
