@@ -7,11 +7,11 @@
 #include <cstring>
 #include <vector>
 
-#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "termes/core/Plan.hpp"
 #include "termes/core/StructureFile.hpp"
+#include "termes/dds/GuardedType.hpp"
 #include "termes/msg/ActionResultPubSubTypes.h"
 #include "termes/msg/AssignmentPubSubTypes.h"
 #include "termes/msg/BuildProgressPubSubTypes.h"
@@ -43,32 +43,20 @@ std::vector<uint8_t> serialize(const Msg& sample) {
   return {payload.data, payload.data + payload.length};
 }
 
-/// Deserializes `bytes` into `sample` with its generated PubSubType, as a
-/// DataReader does: into the reader's reused sample, whose fields a
-/// truncated payload leaves partly from the last sample (Fast DDS 2.9's
-/// take ignores what deserialize returns), so the return value is only
-/// reported, not acted on.
-///
-/// Known bug, not fixed here: the generated deserialize catches only
-/// NotEnoughMemoryException, so a payload whose encapsulation header is bad
-/// (a non-zero first byte, an unknown kind) throws BadParamException out of
-/// it, and Fast DDS does not catch it either: one such sample on a topic the
-/// coordinator reads ends the process. The fix belongs in the type
-/// idl/src/Participant.cpp registers (a PubSubType whose deserialize catches
-/// every eprosima::fastcdr::exception::Exception and returns false). This
-/// helper does that, so that the fuzzer explores what comes after instead
-/// of stopping at the first byte.
+/// Deserializes `bytes` into `sample` with the type support a fleet
+/// participant registers (termes::dds::GuardedType over the generated
+/// PubSubType), as a DataReader does: into the reader's reused sample.
+/// Fast DDS 2.9's take ignores what deserialize returns, so the result is
+/// only reported; a failure has poisoned the sample's key, and from_wire
+/// must refuse it. No exception is caught here: one escaping is the bug
+/// GuardedType exists to stop (fuzz/regressions/dds/bad-encapsulation.bin).
 template <class PubSubType, class Msg>
 bool deserialize(const uint8_t* data, size_t size, Msg& sample) {
-  PubSubType type;
+  dds::GuardedType<PubSubType, Msg> type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<uint32_t>(size);
-  try {
-    return type.deserialize(&payload, &sample);
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    return false;
-  }
+  return type.deserialize(&payload, &sample);
 }
 
 }  // namespace termes::fuzz

@@ -70,8 +70,9 @@ void check_action_cell(const std::optional<RobotAction>& action, int32_t cell) {
 
 void robot_state(const uint8_t* data, size_t size) {
   wire::RobotState_ m = dds::to_wire(dds::RobotStatus{.robot = 1, .sequence = 2}, grid());
-  deserialize<wire::RobotState_PubSubType>(data, size, m);
+  const bool decoded = deserialize<wire::RobotState_PubSubType>(data, size, m);
   const auto d = dds::from_wire(m, grid());
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
   if (!d) {
     FUZZ_CHECK(refused_as(d.error(), "RobotState_"), "a refusal names the type");
     return;
@@ -91,8 +92,9 @@ void robot_state(const uint8_t* data, size_t size) {
 
 void assignment(const uint8_t* data, size_t size) {
   wire::Assignment_ m = dds::to_wire(dds::Assignment{.robot = 1, .sequence = 2}, grid());
-  deserialize<wire::Assignment_PubSubType>(data, size, m);
+  const bool decoded = deserialize<wire::Assignment_PubSubType>(data, size, m);
   const auto d = dds::from_wire(m, grid());
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
   if (!d) {
     FUZZ_CHECK(refused_as(d.error(), "Assignment_"), "a refusal names the type");
     return;
@@ -110,8 +112,9 @@ void assignment(const uint8_t* data, size_t size) {
 
 void action_result(const uint8_t* data, size_t size) {
   wire::ActionResult_ m = dds::to_wire(dds::ActionResult{.robot = 1, .sequence = 2}, grid());
-  deserialize<wire::ActionResult_PubSubType>(data, size, m);
+  const bool decoded = deserialize<wire::ActionResult_PubSubType>(data, size, m);
   const auto d = dds::from_wire(m, grid());
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
   if (!d) {
     FUZZ_CHECK(refused_as(d.error(), "ActionResult_"), "a refusal names the type");
     return;
@@ -127,8 +130,9 @@ void action_result(const uint8_t* data, size_t size) {
 
 void build_progress(const uint8_t* data, size_t size) {
   wire::BuildProgress_ m = dds::to_wire(dds::BuildProgress{});
-  deserialize<wire::BuildProgress_PubSubType>(data, size, m);
+  const bool decoded = deserialize<wire::BuildProgress_PubSubType>(data, size, m);
   const auto d = dds::from_wire(m);
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
   if (!d) {
     FUZZ_CHECK(refused_as(d.error(), "BuildProgress_"), "a refusal names the type");
     return;
@@ -203,8 +207,9 @@ void world_state(const uint8_t* data, size_t size) {
   dds::WorldSnapshot start;
   start.heights = fuzz::fixture_plan().start();
   wire::WorldState_ m = dds::to_wire(start);
-  deserialize<wire::WorldState_PubSubType>(data, size, m);
+  const bool decoded = deserialize<wire::WorldState_PubSubType>(data, size, m);
   const auto d = dds::from_wire(m);
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
   if (!d) {
     FUZZ_CHECK(refused_as(d.error(), "WorldState_"), "a refusal names the type");
     return;

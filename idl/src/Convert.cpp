@@ -39,6 +39,11 @@ std::string robot_problem(int32_t robot) {
   return fmt::format("robot_id {} is outside [0, {})", robot, limits::kMaxRobots);
 }
 
+std::string sequence_problem(uint64_t sequence) {
+  if (sequence <= limits::kMaxSequence) return {};
+  return fmt::format("sequence_number {} is above the limit {}", sequence, limits::kMaxSequence);
+}
+
 std::string cell_problem(const Grid& grid, int32_t row, int32_t col) {
   if (grid.contains(row, col)) return {};
   return fmt::format("cell ({}, {}) is outside the {}x{} workspace", row, col, grid.rows,
@@ -101,6 +106,8 @@ wire::RobotState_ to_wire(const RobotStatus& status, const Grid& grid) {
 Decoded<RobotStatus> from_wire(const wire::RobotState_& m, const Grid& grid) {
   constexpr std::string_view type = "RobotState_";
   if (auto p = robot_problem(m.robot_id()); !p.empty()) return refuse<RobotStatus>(type, p);
+  if (auto p = sequence_problem(m.sequence_number()); !p.empty())
+    return refuse<RobotStatus>(type, p);
   if (m.health() > health::HEALTH_FAILED) {
     return refuse<RobotStatus>(
         type, fmt::format("health {} is not one of ok 0, degraded 1, failed 2", m.health()));
@@ -146,6 +153,8 @@ wire::Assignment_ to_wire(const Assignment& a, const Grid& grid) {
 Decoded<Assignment> from_wire(const wire::Assignment_& m, const Grid& grid) {
   constexpr std::string_view type = "Assignment_";
   if (auto p = robot_problem(m.robot_id()); !p.empty()) return refuse<Assignment>(type, p);
+  if (auto p = sequence_problem(m.sequence_number()); !p.empty())
+    return refuse<Assignment>(type, p);
   if (m.sequence_number() == 0)
     return refuse<Assignment>(type, "sequence_number 0; they start at 1");
   if (m.tick() < 0 || m.tick() > limits::kMaxMakespan) {
@@ -190,6 +199,8 @@ wire::ActionResult_ to_wire(const ActionResult& r, const Grid& grid) {
 Decoded<ActionResult> from_wire(const wire::ActionResult_& m, const Grid& grid) {
   constexpr std::string_view type = "ActionResult_";
   if (auto p = robot_problem(m.robot_id()); !p.empty()) return refuse<ActionResult>(type, p);
+  if (auto p = sequence_problem(m.sequence_number()); !p.empty())
+    return refuse<ActionResult>(type, p);
   if (m.sequence_number() == 0)
     return refuse<ActionResult>(type, "sequence_number 0; they start at 1");
   if (m.status() > status::STATUS_FAILED) {
@@ -343,6 +354,8 @@ Decoded<WorldSnapshot> from_wire(const wire::WorldState_& m) {
     }
     r.carrying = m.robot_carrying()[i];
     r.sequence = m.robot_sequences()[i];
+    if (auto p = sequence_problem(r.sequence); !p.empty())
+      return refuse<WorldSnapshot>(type, fmt::format("robot {}: {}", r.robot, p));
     w.robots.push_back(r);
   }
   if (!m.changes().empty() && static_cast<int64_t>(m.changes().size()) != cells) {

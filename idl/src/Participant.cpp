@@ -23,6 +23,7 @@
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 
 #include "Duration.hpp"
+#include "termes/dds/GuardedType.hpp"
 
 namespace termes::dds {
 
@@ -205,11 +206,11 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
                                    : ""));
   }
   try {
-    register_type<wire::RobotState_PubSubType>(*participant_, Topic::RobotState);
-    register_type<wire::Assignment_PubSubType>(*participant_, Topic::Assignment);
-    register_type<wire::ActionResult_PubSubType>(*participant_, Topic::ActionResult);
-    register_type<wire::WorldState_PubSubType>(*participant_, Topic::WorldState);
-    register_type<wire::BuildProgress_PubSubType>(*participant_, Topic::BuildProgress);
+    register_type<RobotStateType>(*participant_, Topic::RobotState);
+    register_type<AssignmentType>(*participant_, Topic::Assignment);
+    register_type<ActionResultType>(*participant_, Topic::ActionResult);
+    register_type<WorldStateType>(*participant_, Topic::WorldState);
+    register_type<BuildProgressType>(*participant_, Topic::BuildProgress);
     for (Topic t : kTopics) {
       topics_[static_cast<size_t>(t)] = participant_->create_topic(
           std::string(topic_name(t)), std::string(type_name(t)), fdds::TOPIC_QOS_DEFAULT);

@@ -6,6 +6,7 @@
 #include "support/Matrices.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/dds/Convert.hpp"
+#include "termes/dds/GuardedType.hpp"
 
 namespace termes::dds {
 namespace {
@@ -416,6 +417,63 @@ TEST(DdsConvert, AssignmentCarriesHowManyRobotsActInItsTick) {
   auto m = to_wire(a, kGrid);
   m.tick_robots(0);
   expect_refused(from_wire(m, kGrid), "tick_robots 0 is outside [1, 65536]");
+}
+
+TEST(DdsConvert, SequenceNumbersPastTheLimitAreRefusedSoTheNextCannotWrap) {
+  constexpr uint64_t kOver = limits::kMaxSequence + 1;
+  auto state = good_state();
+  state.sequence_number(limits::kMaxSequence);
+  EXPECT_TRUE(from_wire(state, kGrid));
+  state.sequence_number(UINT64_MAX);
+  expect_refused(from_wire(state, kGrid), "RobotState_: sequence_number 18446744073709551615");
+
+  Assignment a;
+  a.robot = 3;
+  a.sequence = kOver;
+  a.action = RobotAction::Move;
+  a.cell = kGrid.index(1, 1);
+  expect_refused(from_wire(to_wire(a, kGrid), kGrid), "Assignment_: sequence_number");
+
+  ActionResult r;
+  r.robot = 3;
+  r.sequence = kOver;
+  r.action = RobotAction::Move;
+  r.cell = kGrid.index(1, 1);
+  expect_refused(from_wire(to_wire(r, kGrid), kGrid), "ActionResult_: sequence_number");
+
+  WorldSnapshot w;
+  w.heights = termes::test::matrix({{0, 0}, {0, 0}});
+  w.robots = {{.robot = 1, .cell = 0, .sequence = kOver}};
+  expect_refused(from_wire(to_wire(w)), "robot 1: sequence_number");
+}
+
+// A payload the generated deserialize throws on (a bad encapsulation
+// header, found by fuzz/dds.cpp) is refused by the registered type, and
+// the sample it leaves behind is refused by from_wire.
+TEST(DdsGuardedType, AnUndecodablePayloadNeitherThrowsNorPassesFromWire) {
+  RobotStateType type;
+  wire::RobotState_ sample = good_state();
+  ASSERT_TRUE(from_wire(sample, kGrid));
+  const unsigned char bytes[] = {0x00, 0x01, 0x01, 0x00, 0x00};
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(sizeof bytes);
+  std::copy(std::begin(bytes), std::end(bytes), payload.data);
+  payload.length = sizeof bytes;
+  const uint64_t before = undecodable_samples().load();
+  bool ok = true;
+  EXPECT_NO_THROW(ok = type.deserialize(&payload, &sample));
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(undecodable_samples().load(), before + 1);
+  expect_refused(from_wire(sample, kGrid), "robot_id -1");
+
+  // A good header and too few bytes for the fields.
+  wire::WorldState_ world;
+  WorldStateType world_type;
+  const unsigned char header[] = {0x00, 0x01, 0x00, 0x00, 0x07};
+  std::copy(std::begin(header), std::end(header), payload.data);
+  payload.length = sizeof header;
+  EXPECT_NO_THROW(ok = world_type.deserialize(&payload, &world));
+  EXPECT_FALSE(ok);
+  expect_refused(from_wire(world), "world_id -1 is negative");
 }
 
 }  // namespace

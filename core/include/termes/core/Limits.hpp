@@ -29,5 +29,9 @@ inline constexpr int32_t kMaxRobots = int32_t{1} << 16;
 /// Longest makespan a schedule may claim, in ticks. Empty ticks cost the
 /// checker nothing, so this only keeps tick arithmetic far from overflow.
 inline constexpr int64_t kMaxMakespan = int64_t{1} << 40;
+/// Largest per-robot sequence number a DDS message may carry. A node uses
+/// one per action, so no honest fleet comes near it, and the coordinator's
+/// next number can never wrap round to 0, which every agent refuses.
+inline constexpr uint64_t kMaxSequence = uint64_t{1} << 62;
 
 }  // namespace termes::limits
