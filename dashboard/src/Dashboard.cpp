@@ -171,6 +171,7 @@ struct ServerCore : std::enable_shared_from_this<ServerCore> {
   DashboardOptions options;
   std::string page;
   bool loopback = true;
+  uint16_t port = 0;  // as bound; set before the io thread starts
 
   mutable std::mutex mutex;
   std::string state_text = "{}";
@@ -566,6 +567,7 @@ DashboardServer::DashboardServer(DashboardOptions options)
   s.acceptor.bind(endpoint, ec);
   if (ec) throw std::system_error(ec, "cannot listen on " + s.options.address.to_string());
   s.acceptor.listen(asio::socket_base::max_listen_connections);
+  s.port = s.acceptor.local_endpoint().port();
   s.accept();
   thread_ = std::thread([core = impl_] {
     ServerCore& c = *core;
@@ -602,10 +604,7 @@ DashboardServer::~DashboardServer() {
   if (thread_.joinable()) thread_.join();
 }
 
-uint16_t DashboardServer::port() const {
-  error_code ec;
-  return impl_->acceptor.local_endpoint(ec).port();
-}
+uint16_t DashboardServer::port() const { return impl_->port; }
 
 std::string DashboardServer::url() const {
   HttpAddress a = impl_->options.address;

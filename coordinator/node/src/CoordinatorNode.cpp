@@ -746,9 +746,10 @@ class CoordinatorNode {
           }
       const bool member = members_.count(id) > 0;
       const bool alive = e && e->alive;
-      std::string state = !alive || (b && b->lost && !member) ? "lost"
+      std::string state = !alive   ? "lost"
                           : member ? (cell != kOffGrid ? "on the grid" : "in the reservoir")
                           : joiners_.count(id) ? "joining"
+                          : b && b->lost       ? "lost"
                                                : "not in the build";
       const char* health = !e                                               ? "unknown"
                            : e->status.health == dds::RobotHealth::Ok       ? "ok"
