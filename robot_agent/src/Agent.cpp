@@ -95,6 +95,7 @@ class AgentNode {
     while (!dds::stop_requested() && !bound.expired()) {
       wakeup_.wait_for(std::min<std::chrono::milliseconds>(options_.state_period, 50ms));
       take_worlds();
+      say_if_no_world();
       resync_from_world();
       take_assignments();
       resend_unsettled();
@@ -164,6 +165,19 @@ class AgentNode {
       }
       dispatch(*r, *a);
     }
+  }
+
+  /// Says once if no world state has come 5 s after the start: robots
+  /// act only with the world's heights, so they wait.
+  void say_if_no_world() {
+    if (said_no_world_ || std::chrono::steady_clock::now() - started_ < 5s) return;
+    std::lock_guard<std::mutex> lock(world_.mutex);
+    if (world_.latest) return;
+    said_no_world_ = true;
+    fmt::print(stderr,
+               "termes agent: no world state after 5 s on domain {} (is termes world running?); "
+               "the robots wait for it\n",
+               options_.node.domain);
   }
 
   /// A robot the world took off the grid (it was lost: a partition, a
@@ -393,6 +407,8 @@ class AgentNode {
   uint64_t resent_ = 0;                     // results said again to a world that had not settled
   uint64_t resynced_ = 0;                   // robots put back in the reservoir by the world
   std::chrono::steady_clock::time_point last_resend_{};
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  bool said_no_world_ = false;
 };
 
 }  // namespace

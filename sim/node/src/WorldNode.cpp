@@ -160,7 +160,12 @@ class WorldNode {
   bool track_robots() {
     bool changed = false;
     for (const auto& c : roster_.update(states_, state_events_, model_.grid())) {
-      if (c.appeared) continue;
+      if (c.appeared) {
+        if (lost_at_.erase(c.robot))
+          fmt::print(stderr, "termes world: robot {} is back\n", c.robot);
+        continue;
+      }
+      lost_at_[c.robot] = Clock::now();
       fmt::print(stderr, "termes world: robot {} vanished ({}; last heard {:.3f} s before)\n",
                  c.robot, c.why, c.silent_seconds);
       if (!acting(c.robot)) changed |= drop(c.robot);
@@ -198,8 +203,18 @@ class WorldNode {
 
   bool vanished(int32_t robot, const PendingTick& p, Clock::time_point now) const {
     if (roster_.alive(robot)) return false;
-    // Known and lost, or never heard of at all for a whole silence period.
-    return roster_.find(robot) != nullptr || now - p.first_seen > options_.silence;
+    // Lost since this tick was assigned; or never heard of at all, or lost
+    // before it was assigned again (the coordinator heard it come back
+    // first: a restarted agent), for a whole silence period.
+    if (lost_since(robot, p.first_seen)) return true;
+    return now - p.first_seen > options_.silence;
+  }
+
+  /// Known, not alive, and lost at `since` or later.
+  bool lost_since(int32_t robot, Clock::time_point since) const {
+    const auto lost = lost_at_.find(robot);
+    return roster_.find(robot) != nullptr && !roster_.alive(robot) && lost != lost_at_.end() &&
+           lost->second >= since;
   }
 
   bool take_assignments() {
@@ -294,9 +309,9 @@ class WorldNode {
       } else if (a.action) {
         events.push_back({t, robot, *a.action, a.cell, a.carry});
       }
-      // Gone: it never answered, or it answered and then its state was lost.
-      if (it == results_seen_.end() || (roster_.find(robot) && !roster_.alive(robot)))
-        gone.push_back(robot);
+      // Gone: it never answered, or it answered and then its state was lost
+      // (not one that answered before the world heard it was back).
+      if (it == results_seen_.end() || lost_since(robot, p.first_seen)) gone.push_back(robot);
     }
     if (const auto v = model_.apply_tick(t, events)) {
       ++rejected_;
@@ -408,7 +423,9 @@ class WorldNode {
   uint64_t version_ = 0;
   uint64_t rejected_ = 0;
   std::optional<dds::WorldChange> last_change_;
-  std::map<int32_t, uint64_t> settled_;  // robot -> last settled sequence
+  std::map<int32_t, uint64_t> settled_;           // robot -> last settled sequence
+  std::map<int32_t, Clock::time_point> lost_at_;  // robots lost, since when
+
   std::map<int64_t, PendingTick> pending_;
   std::map<std::pair<int32_t, uint64_t>, dds::ActionResult> results_seen_;
   dds::Participant participant_;
