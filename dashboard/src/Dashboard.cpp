@@ -23,6 +23,7 @@
 
 #include "DashboardPage.hpp"
 #include "termes/render/GridView.hpp"
+#include "termes/render/Markup.hpp"
 
 namespace termes::dashboard {
 
@@ -104,25 +105,6 @@ bool same_secret(std::string_view a, std::string_view b) {
   return diff == 0;
 }
 
-std::string html_escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  return out;
-}
-
-void fill_in(std::string& page, std::string_view marker, std::string_view value) {
-  for (size_t at = page.find(marker); at != std::string::npos;
-       at = page.find(marker, at + value.size()))
-    page.replace(at, marker.size(), value);
-}
-
 /// Whether `host` (a Host header, port included) names this machine's
 /// loopback interface.
 bool loopback_host(std::string_view host) {
@@ -161,8 +143,8 @@ namespace detail {
 struct ServerCore : std::enable_shared_from_this<ServerCore> {
   explicit ServerCore(DashboardOptions o) : options(std::move(o)) {
     page.assign(kDashboardPage, kDashboardPage_size);
-    fill_in(page, "@GRID_VIEW_JS@", render::grid_view_script());
-    fill_in(page, "@TITLE@", html_escape(options.title));
+    render::fill_in(page, "@GRID_VIEW_JS@", render::grid_view_script());
+    render::fill_in(page, "@TITLE@", render::markup_escape(options.title));
     document = std::make_shared<const std::string>(compose());
   }
 

@@ -6,13 +6,11 @@
 
 #include <fmt/format.h>
 
-#include "Markup.hpp"
+#include "termes/render/Markup.hpp"
 
 namespace termes::render {
 
 namespace {
-
-using detail::markup_escape;
 
 // Tableau's ten colours: distinct, and readable on white.
 constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",

@@ -3,24 +3,13 @@
 #include <fmt/format.h>
 
 #include "GridViewScript.hpp"
-#include "Markup.hpp"
 #include "ReplayPage.hpp"
 #include "termes/core/InputError.hpp"
 #include "termes/core/ScheduleFile.hpp"
 #include "termes/render/GridView.hpp"
+#include "termes/render/Markup.hpp"
 
 namespace termes::render {
-
-namespace {
-
-// Replaces every `marker` in `page` with `value`.
-void fill_in(std::string& page, std::string_view marker, std::string_view value) {
-  for (size_t at = page.find(marker); at != std::string::npos;
-       at = page.find(marker, at + value.size()))
-    page.replace(at, marker.size(), value);
-}
-
-}  // namespace
 
 std::string_view grid_view_script() { return {kGridViewScript, kGridViewScript_size}; }
 
@@ -37,7 +26,7 @@ std::string replay_html(const Schedule& schedule, std::string_view title) {
   // Our own script first, so that nothing filled in later can be taken
   // for its marker.
   fill_in(page, "@GRID_VIEW_JS@", grid_view_script());
-  fill_in(page, "@TITLE@", detail::markup_escape(title));
+  fill_in(page, "@TITLE@", markup_escape(title));
   // The JSON holds numbers and action names only, so it cannot close the
   // script element; escaping '<' keeps that true whatever it holds.
   std::string json = format_schedule(schedule);

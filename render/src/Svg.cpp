@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "Markup.hpp"
 #include "termes/core/InputError.hpp"
+#include "termes/render/Markup.hpp"
 
 namespace termes::render {
 
@@ -215,7 +215,7 @@ class SvgWriter {
         rows_, cols_, s_.step, s_.steps);
     put("<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n");
     put("<text class=\"title\" x=\"{}\" y=\"{}\" font-size=\"15\" fill=\"#222\">{}</text>\n",
-        num(kMargin), num(kMargin + 16), detail::markup_escape(title_));
+        num(kMargin), num(kMargin + 16), markup_escape(title_));
   }
 
   void polygon(const char* cls, const char* fill, std::initializer_list<Pt> pts) {
@@ -492,7 +492,7 @@ class SvgWriter {
       fmt::format_to(std::back_inserter(out_), fmt::runtime(item.swatch), num(x), num(y),
                      num(x + 7), num(y + 7), num(x + 14), num(y + 14));
       put("<text x=\"{}\" y=\"{}\" font-size=\"12\" fill=\"#333\">{}</text></g>\n", num(x + 20),
-          num(y + 11.5), detail::markup_escape(item.label));
+          num(y + 11.5), markup_escape(item.label));
     }
     out_ += "</g>\n";
   }
