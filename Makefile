@@ -57,13 +57,17 @@ fuzz: deps
 	./fuzz/run.sh $(FUZZ_SECONDS)
 
 # ThreadSanitizer on the multi-threaded code: the DDS nodes (coordinator,
-# world and agent processes, each under TSan), the dashboard's server thread
-# and the planner's search threads. Fast DDS itself is not instrumented;
-# deploy/sanitizers/tsan.supp names only it.
+# world and agent processes, each under TSan), the dashboard's server
+# thread, the coordinator core and the planner's search threads. Fast DDS
+# itself is not instrumented; deploy/sanitizers/tsan.supp names only it.
+# Single-threaded tests are left to make test and make test-asan (under TSan
+# the exact solver runs out of its time budget, and librsvg's fontconfig,
+# also uninstrumented, looks racy). Not in CI: about 25 minutes.
+TSAN_TESTS = ^(dds\.|Dashboard|HttpAddress|TreeSearch|Coordinator|TripPlanner|Robots/|Resumption|WorldModel|TaskGraph|fuzz\.replay\.dds)
 test-tsan: deps
 	@cmake --preset tsan >/dev/null
 	@cmake --build --preset tsan -j $(JOBS)
-	ctest --preset tsan -j $(JOBS) -LE browser
+	ctest --preset tsan -j $(JOBS) -LE browser -R '$(TSAN_TESTS)'
 
 demo: build
 	@mkdir -p build/demo
