@@ -18,10 +18,11 @@ common=(--domain "$domain" --profile loopback --partition "faults-$$" --max-seco
 begin=$(now_ms)
 start world - world "$input" --state "$dir/world.json" "${common[@]}"
 world_pid=$last_pid
-declare -A agent
+declare -A agent id
+next_id=6
 for k in 0 1 2 3 4 5; do
   start "agent$k" - agent --id $k --time-scale 0.002 "${common[@]}"
-  agent[$k]=$last_pid
+  agent[$k]=$last_pid id[$k]=$k
 done
 start coordinator - coordinator "$input" "${common[@]}"
 coordinator_pid=$last_pid
@@ -30,34 +31,36 @@ detect=() reassign=() rejoin=()
 for ((i = 1; i <= kills; ++i)); do
   sleep $every
   kill -0 "$coordinator_pid" 2> /dev/null || die "the build ended before kill $i; make it longer"
-  k=$((RANDOM % 6))
+  k=$((RANDOM % 6)) r=${id[$k]}
   lines=$(grep -c 'resumed at tick' "$dir/coordinator.err")
   kill -KILL "${agent[$k]}"
   killed=$(now_ms)
-  echo "agent_kills: kill $i: agent $k at world tick $(world_tick)"
-  wait_log "$dir/coordinator.err" "robot $k lost" 10 || die "robot $k was not declared lost"
-  lost=$(grep "robot $k lost" "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
+  echo "agent_kills: kill $i: agent $k (robot $r) at world tick $(world_tick)"
+  wait_log "$dir/coordinator.err" "robot $r lost" 10 || die "robot $r was not declared lost"
+  lost=$(grep "robot $r lost" "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
   detect+=("$(secs "$killed" "$lost")")
   # Reassigned: the coordinator resumes with the robots left.
   end=$(($(now_ms) + 10000))
   while [ "$(grep -c 'resumed at tick' "$dir/coordinator.err")" -le "$lines" ]; do
-    [ "$(now_ms)" -lt $end ] || die "no resumption after the loss of robot $k"
+    [ "$(now_ms)" -lt $end ] || die "no resumption after the loss of robot $r"
     sleep 0.05
   done
   resumed=$(grep 'resumed at tick' "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
   reassign+=("$(secs "$killed" "$resumed")")
-  wait_log "$dir/world.err" "robot $k (vanished|removed|was never)" 10 || die "the world never dropped robot $k"
-  joins=$(grep -c "robot $k joins at tick" "$dir/coordinator.err")
+  wait_log "$dir/world.err" "robot $r (vanished|removed|was never)" 10 || die "the world never dropped robot $r"
+  # The agent comes back with a new robot: a replacement joins mid-build.
+  r=$next_id id[$k]=$next_id next_id=$((next_id + 1))
+  joins=$(grep -c "robot $r joins at tick" "$dir/coordinator.err")
   restarted=$(now_ms)
   mv "$dir/agent$k.err" "$dir/agent$k.killed$i.err"
-  start "agent$k" - agent --id $k --time-scale 0.002 "${common[@]}"
+  start "agent$k" - agent --id $r --time-scale 0.002 "${common[@]}"
   agent[$k]=$last_pid
   end=$(($(now_ms) + 10000))
-  while [ "$(grep -c "robot $k joins at tick" "$dir/coordinator.err")" -le "$joins" ]; do
+  while [ "$(grep -c "robot $r joins at tick" "$dir/coordinator.err")" -le "$joins" ]; do
     [ "$(now_ms)" -lt $end ] || break
     sleep 0.05
   done
-  joined=$(grep "robot $k joins at tick" "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
+  joined=$(grep "robot $r joins at tick" "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
   [ -n "$joined" ] && [ "$joined" -ge "$restarted" ] && rejoin+=("$(secs "$restarted" "$joined")")
 done
 wait "$coordinator_pid"

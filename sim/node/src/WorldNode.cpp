@@ -300,6 +300,10 @@ class WorldNode {
                    "termes world: tick {}: robot {} vanished before it reported; its "
                    "action is not applied\n",
                    t, robot);
+        // Off the grid before the tick is judged: a robot that was to follow
+        // it into its cell may (it would collide with a robot that is gone).
+        drop(robot);
+
       } else if (it->second.status == dds::ActionStatus::Failed) {
         ++failed_;
         fmt::print(stderr,
