@@ -109,6 +109,21 @@ using eprosima::fastrtps::rtps::Locator_t;
 /// announcements it sends to the ones inside it.
 constexpr uint32_t kLoopbackPeerRange = 32;
 
+
+template <class PubSubType>
+void register_type(fdds::DomainParticipant& participant, Topic topic) {
+  fdds::TypeSupport type(new PubSubType());
+  if (type.get_type_name() != type_name(topic)) {
+    throw DdsError(fmt::format("generated type is named {}; Topics.hpp says {}",
+                               type.get_type_name(), type_name(topic)));
+  }
+  if (type.register_type(&participant) != ReturnCode::RETCODE_OK) {
+    throw DdsError(fmt::format("cannot register type {}", type_name(topic)));
+  }
+}
+
+}  // namespace
+
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos;
   if (options.transport == TransportProfile::Xml) {
@@ -167,20 +182,6 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   }
   return qos;
 }
-
-template <class PubSubType>
-void register_type(fdds::DomainParticipant& participant, Topic topic) {
-  fdds::TypeSupport type(new PubSubType());
-  if (type.get_type_name() != type_name(topic)) {
-    throw DdsError(fmt::format("generated type is named {}; Topics.hpp says {}",
-                               type.get_type_name(), type_name(topic)));
-  }
-  if (type.register_type(&participant) != ReturnCode::RETCODE_OK) {
-    throw DdsError(fmt::format("cannot register type {}", type_name(topic)));
-  }
-}
-
-}  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   // Fast DDS 2.9 calls exit() (!) when a domain's ports would pass 65535.

@@ -14,13 +14,19 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "dds/DdsTest.hpp"
 #include "dds/FleetProcess.hpp"
 #include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
+#include "termes/dds/Convert.hpp"
 #include "termes/dds/Node.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/planner/Workspace.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/world_node/WorldStateFile.hpp"
 
@@ -237,6 +243,116 @@ TEST(Fleet, LateAgentsGetWork) {
     ASSERT_NE(it, state->robots.end()) << "robot " << id << " never acted";
     EXPECT_GT(it->sequence, 0u) << "robot " << id << " got no work";
   }
+}
+
+/// A type support that puts whatever bytes it is given on the wire under a
+/// fleet type's name: a peer with a broken or hostile serializer.
+class RawBytesType : public fdds::TopicDataType {
+ public:
+  explicit RawBytesType(std::string_view name) {
+    setName(std::string(name).c_str());
+    m_typeSize = 256;
+    m_isGetKeyDefined = true;  // the fleet's topics are keyed
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& bytes = *static_cast<std::vector<uint8_t>*>(data);
+    if (bytes.size() > payload->max_size) return false;
+    std::copy(bytes.begin(), bytes.end(), payload->data);
+    payload->length = static_cast<uint32_t>(bytes.size());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    return
+        [data] { return static_cast<uint32_t>(static_cast<std::vector<uint8_t>*>(data)->size()); };
+  }
+  void* createData() override { return new std::vector<uint8_t>(); }
+  void deleteData(void* data) override { delete static_cast<std::vector<uint8_t>*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool) override {
+    handle->value[0] = 0xee;  // one instance for every junk sample
+    return true;
+  }
+};
+
+/// A DomainParticipant on the fleet's domain and partition that writes raw
+/// bytes on `topic`.
+class JunkWriter {
+ public:
+  JunkWriter(uint32_t offset, Topic topic) {
+    const ParticipantOptions options = loopback(offset, "junk");
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+        options.domain_id, participant_qos(options));
+    EXPECT_NE(participant_, nullptr);
+    fdds::TypeSupport type(new RawBytesType(type_name(topic)));
+    EXPECT_EQ(type.register_type(participant_), ReturnCode::RETCODE_OK);
+    auto* t = participant_->create_topic(std::string(topic_name(topic)),
+                                         std::string(type_name(topic)), fdds::TOPIC_QOS_DEFAULT);
+    fdds::PublisherQos pub;
+    pub.partition().push_back(options.partition.c_str());
+    auto* publisher = participant_->create_publisher(pub);
+    fdds::DataWriterQos qos = writer_qos(topic);
+    qos.data_sharing().off();
+    writer_ = publisher->create_datawriter(t, qos);
+    EXPECT_NE(writer_, nullptr);
+  }
+  ~JunkWriter() {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  bool write(std::vector<uint8_t> bytes) { return writer_->write(&bytes); }
+
+ private:
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+// Issue 7: a malformed or hostile sample must never crash the coordinator,
+// nor move a robot. While a fleet builds, a peer sends undecodable payloads
+// (a bad encapsulation header, which the generated deserialize throws on,
+// and a truncated one), a result answering an assignment never sent, and a
+// robot state with a sequence number that would wrap. The coordinator
+// refuses and counts them all, and the build is exactly the plan's.
+TEST(Fleet, HostileSamplesAreRefusedAndTheBuildGoesOn) {
+  const std::string input = kData + "/stepped_pyramid.txt";
+  const Expected want = expected(input);
+  Fleet fleet("hostile", 24, input);
+  NodeProcess& world = fleet.world();
+  fleet.agent(0, 2, 0.002);
+  NodeProcess& coordinator = fleet.coordinator_with_schedule();
+  JunkWriter junk_results(24, Topic::ActionResult), junk_states(24, Topic::RobotState);
+  Participant peer(loopback(24, "hostile peer"));
+  Writer<wire::ActionResult_> results = peer.writer<wire::ActionResult_>();
+  Writer<wire::RobotState_> states = peer.writer<wire::RobotState_>();
+  const Grid grid = planner::compute_workspace(read_structure(input)).grid;
+  ActionResult never_sent;
+  never_sent.robot = 7;  // no robot of the fleet: its own samples stay untouched
+  never_sent.sequence = 999999;
+  RobotStatus wrapping;
+  wrapping.robot = 7;
+  wrapping.sequence = UINT64_MAX;
+  int32_t rounds = 0;
+  while (coordinator.running() && rounds < 2000) {
+    junk_results.write({0x00, 0x01, 0x01, 0x00, 0x00});  // bad encapsulation
+    junk_states.write({0x00, 0x01, 0x00, 0x00, 0x07});   // CDR header, no fields
+    results.write(to_wire(never_sent, grid));
+    states.write(to_wire(wrapping, grid));
+    ++rounds;
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
+  ASSERT_GT(rounds, 5) << "the build ended before the junk could reach it";
+  print_summary("hostile_samples", coordinator);
+  const std::string out = coordinator.out(), err = coordinator.err();
+  EXPECT_GT(std::stoll(summary_value(out, "undecodable_samples")), 0) << err;
+  EXPECT_GT(std::stoll(summary_value(out, "refused_samples")), 0) << err;
+  EXPECT_NE(err.find("answers sequence 999999, which is not the assignment"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("sequence_number 18446744073709551615 is above the limit"), std::string::npos)
+      << err;
+  EXPECT_EQ(summary_value(out, "operations"), std::to_string(want.operations));
+  expect_built(fleet, world, want, true);
+  const auto verdict = sim::check_schedule(read_schedule(fleet.schedule_path()));
+  EXPECT_TRUE(verdict.ok()) << verdict.message();
 }
 
 }  // namespace

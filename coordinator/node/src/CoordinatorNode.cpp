@@ -21,6 +21,7 @@
 #include "termes/core/PlanFile.hpp"
 #include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
+#include "termes/dds/GuardedType.hpp"
 #include "termes/dds/Convert.hpp"
 #include "termes/dds/Participant.hpp"
 #include "termes/dds/RobotRoster.hpp"
@@ -217,8 +218,14 @@ class CoordinatorNode {
       }
       const auto it = outstanding_.find(r->robot);
       if (it == outstanding_.end() || it->second.assignment.sequence != r->sequence ||
-          it->second.status)
-        continue;  // a duplicate, or the answer to something long settled
+          it->second.status) {
+        // A re-delivery, the answer to something long settled, or to an
+        // assignment never sent: logged, and nothing changes.
+        refused(fmt::format("ActionResult_: robot {} answers sequence {}, which is not the "
+                            "assignment it has outstanding",
+                            r->robot, r->sequence));
+        continue;
+      }
       it->second.status = r->status;
       rtt_ms_.push_back(
           std::chrono::duration<double, std::milli>(Clock::now() - it->second.sent).count());
@@ -816,13 +823,15 @@ class CoordinatorNode {
         "coordinator: makespan_seconds={:.1f} ticks={} operations={} world_operations={} "
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
         "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
-        "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f}\n",
+        "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f} refused_samples={} "
+        "undecodable_samples={}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
         reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
         rtt_ms_.empty() ? 0.0 : 1e3 * cpu / static_cast<double>(rtt_ms_.size()),
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
-        detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()));
+        detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()),
+        refused_, dds::undecodable_samples().load());
     std::fflush(stdout);
     return kExitBuilt;
   }

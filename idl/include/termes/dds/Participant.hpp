@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -107,6 +108,12 @@ class DdsError : public std::runtime_error {
 };
 
 class ParticipantEvents;
+
+/// The DomainParticipantQos a Participant is created with: the transport,
+/// discovery, lease and security of `options`. For a peer that needs a
+/// DomainParticipant of its own on a fleet's domain (a test playing a
+/// broken or hostile robot, a bridge) and must still find the nodes.
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options);
 
 /// One DomainParticipant with every fleet type registered and every topic of
 /// Topics.hpp created, plus one publisher and one subscriber. Construction
