@@ -10,8 +10,8 @@ name=agent_kills
 . "$(dirname "$0")/lib.sh"
 fault_init
 kills=3 every=4
-record injects "SIGKILL of a random one of 6 agent processes every $every s ($kills kills), each restarted once declared lost"
-record holds "every kill detected; work reassigned; restarted robot rejoins; build completes; target reached; nothing applied twice; no rejection"
+record injects "SIGKILL of a random one of 6 agent processes every $every s ($kills kills), each started again with a new robot once the old one is declared lost"
+record holds "every kill detected; work reassigned; the replacement robot joins; build completes; target reached; nothing applied twice; no rejection"
 
 input=$data/taj_mahal.txt
 common=(--domain "$domain" --profile loopback --partition "faults-$$" --max-seconds 85)
@@ -82,5 +82,5 @@ for k in ticks operations robots_lost reassignments resumptions; do
   record "$k" "$(value_of "$dir/coordinator.out" $k)"
 done
 check_world "$input"
-finish passed "$kills kills: detected in at most $(max "${detect[@]}") s, work reassigned in at most $(max "${reassign[@]}") s, ${#rejoin[@]} restarted robots rejoined (at most $(max "${rejoin[@]}") s); built in $(secs "$begin" "$end") s"
+finish passed "$kills kills: detected in at most $(max "${detect[@]}") s, work reassigned in at most $(max "${reassign[@]}") s, ${#rejoin[@]} replacement robots joined (at most $(max "${rejoin[@]}") s); built in $(secs "$begin" "$end") s"
 echo "agent_kills: passed"
