@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -113,6 +114,11 @@ class AgentNode {
     // Leave visibly: every reader sees the robots' instances disposed now,
     // instead of waiting for the liveliness lease.
     for (auto& r : robots_) states_.dispose(dds::to_wire(r->status, grid()));
+    // Robot state is best effort: if a reader hears that this participant
+    // is gone before it reads the disposal, it drops the disposal as coming
+    // from an unknown writer. A moment's grace lets the data go first (seen
+    // under TSan, where the reader is slow); the lease covers the rest.
+    std::this_thread::sleep_for(200ms);
     return 0;
   }
 
