@@ -62,7 +62,7 @@ fuzz: deps
 # itself is not instrumented; deploy/sanitizers/tsan.supp names only it.
 # Single-threaded tests are left to make test and make test-asan (under TSan
 # the exact solver runs out of its time budget, and librsvg's fontconfig,
-# also uninstrumented, looks racy). Not in CI: about 25 minutes.
+# also uninstrumented, looks racy). Not in CI, for time (see the README).
 TSAN_TESTS = ^(dds\.|Dashboard|HttpAddress|TreeSearch|Coordinator|TripPlanner|Robots/|Resumption|WorldModel|TaskGraph|fuzz\.replay\.dds)
 test-tsan: deps
 	@cmake --preset tsan >/dev/null
