@@ -31,6 +31,18 @@ find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
+# Compiles INPUT into a header OUTPUT holding its bytes as NAME (pages and
+# scripts are edited as real files; render/EmbedFile.cmake does the work).
+function(termes_embed_file input output name comment)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${output} -DNAME=${name}
+            -P ${PROJECT_SOURCE_DIR}/render/EmbedFile.cmake
+    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/render/EmbedFile.cmake
+    COMMENT "${comment}"
+    VERBATIM)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(planner)
 add_subdirectory(sim)

@@ -7,13 +7,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # The page is edited as a real HTML file and compiled in as bytes.
 set(TERMES_DASHBOARD_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/src/dashboard.html)
 set(TERMES_DASHBOARD_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/DashboardPage.hpp)
-add_custom_command(
-  OUTPUT ${TERMES_DASHBOARD_HEADER}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${TERMES_DASHBOARD_PAGE} -DOUTPUT=${TERMES_DASHBOARD_HEADER}
-          -DNAME=kDashboardPage -P ${PROJECT_SOURCE_DIR}/render/EmbedFile.cmake
-  DEPENDS ${TERMES_DASHBOARD_PAGE} ${PROJECT_SOURCE_DIR}/render/EmbedFile.cmake
-  COMMENT "Embedding the dashboard page"
-  VERBATIM)
+termes_embed_file(${TERMES_DASHBOARD_PAGE} ${TERMES_DASHBOARD_HEADER} kDashboardPage
+  "Embedding the dashboard page")
 
 add_library(termes_dashboard src/Dashboard.cpp ${TERMES_DASHBOARD_HEADER})
 add_library(termes::dashboard ALIAS termes_dashboard)

@@ -8,23 +8,13 @@ pkg_check_modules(TERMES_RSVG REQUIRED IMPORTED_TARGET librsvg-2.0>=2.52 cairo)
 # The replay page is edited as a real HTML file and compiled in as bytes.
 set(TERMES_REPLAY_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/src/replay.html)
 set(TERMES_REPLAY_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/ReplayPage.hpp)
-add_custom_command(
-  OUTPUT ${TERMES_REPLAY_HEADER}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${TERMES_REPLAY_PAGE} -DOUTPUT=${TERMES_REPLAY_HEADER}
-          -DNAME=kReplayPage -P ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
-  DEPENDS ${TERMES_REPLAY_PAGE} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
-  COMMENT "Embedding the replay page"
-  VERBATIM)
+termes_embed_file(${TERMES_REPLAY_PAGE} ${TERMES_REPLAY_HEADER} kReplayPage
+  "Embedding the replay page")
 # The grid view script, shared by the replay page and the live dashboard.
 set(TERMES_GRID_VIEW_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/src/grid_view.js)
 set(TERMES_GRID_VIEW_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/GridViewScript.hpp)
-add_custom_command(
-  OUTPUT ${TERMES_GRID_VIEW_HEADER}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${TERMES_GRID_VIEW_SCRIPT} -DOUTPUT=${TERMES_GRID_VIEW_HEADER}
-          -DNAME=kGridViewScript -P ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
-  DEPENDS ${TERMES_GRID_VIEW_SCRIPT} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedFile.cmake
-  COMMENT "Embedding the grid view script"
-  VERBATIM)
+termes_embed_file(${TERMES_GRID_VIEW_SCRIPT} ${TERMES_GRID_VIEW_HEADER} kGridViewScript
+  "Embedding the grid view script")
 
 add_library(termes_render
   src/Chart.cpp
