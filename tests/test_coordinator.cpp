@@ -189,6 +189,107 @@ TEST(TripPlanner, ADeadEndLaneIsSharedWithoutMeetingHeadOn) {
   EXPECT_GT(b->action_tick, a->action_tick);
 }
 
+// The earliest time a robot can be back in the reservoir with its block
+// action done, by breadth-first search over (place, acted) at every time
+// step from request.earliest, straight from the world's rules and the table:
+// an oracle for the safe-interval search. -1 if none by `horizon`.
+int64_t earliest_return(const coordinator::Reservations& table, const coordinator::TripRequest& q,
+                        int64_t horizon) {
+  const Grid& g = table.grid();
+  const int32_t off = g.cells(), delta = q.op == Op::Add ? 1 : -1;
+  auto height = [&](int32_t c, int64_t t, bool acted) {
+    return table.height(c, t) + (acted && c == q.cell ? delta : 0);
+  };
+  auto free_at = [&](int32_t c, int64_t t) {
+    const int32_t o = table.occupant(c, t);
+    return (o == coordinator::kNobody || o == q.robot) && !table.acted_around(c, t);
+  };
+  auto can_act = [&](int32_t stand, int64_t t) {
+    const int32_t target = table.height(q.cell, t);
+    return t > table.last_use(q.cell) && stand == (q.op == Op::Add ? target : target - 1) &&
+           table.occupant(q.cell, t) == coordinator::kNobody &&
+           table.occupant(q.cell, t + 1) == coordinator::kNobody;
+  };
+  std::vector<char> now(2 * (off + 1), 0);
+  now[2 * off] = 1;
+  for (int64_t t = q.earliest; t <= horizon; ++t) {
+    if (now[2 * off + 1]) return t;
+    std::vector<char> next(now.size(), 0);
+    for (int32_t p = 0; p <= off; ++p)
+      for (int acted = 0; acted < 2; ++acted) {
+        if (!now[2 * p + acted]) continue;
+        auto reach = [&](int32_t to, int a) { next[2 * to + a] = 1; };
+        if (p == off) {
+          reach(off, acted);
+          if (!acted && g.is_boundary(q.cell) && can_act(0, t)) reach(off, 1);
+          for (int32_t b = 0; b < g.cells(); ++b)
+            if (g.is_boundary(b) && height(b, t, acted) <= 1 && free_at(b, t + 1)) reach(b, acted);
+          continue;
+        }
+        const int32_t here = height(p, t, acted);
+        if (free_at(p, t + 1)) {
+          reach(p, acted);
+          if (!acted && g.adjacent(p, q.cell) && can_act(here, t)) reach(p, 1);
+        }
+        if (g.is_boundary(p) && here <= 1) reach(off, acted);
+        int32_t nb[4];
+        for (int i = 0, k = g.neighbours(p, nb); i < k; ++i) {
+          const int32_t o = table.occupant(nb[i], t);
+          if (std::abs(height(nb[i], t, acted) - here) <= 1 && free_at(nb[i], t + 1) &&
+              !(o != coordinator::kNobody && o != q.robot && table.occupant(p, t + 1) == o))
+            reach(nb[i], acted);
+        }
+      }
+    now.swap(next);
+  }
+  return -1;
+}
+
+TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
+  // Robots promised one after another on random small worlds: every trip
+  // replays legally against the table it was planned on, and comes back
+  // exactly when a brute-force search over every time step says it can.
+  int64_t compared = 0, waited = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    const HeightMap start = random_structure(5, 5, 3, 0.3, seed);
+    const Grid g{5, 5};
+    coordinator::Reservations table(g, start);
+    SplitMix64 rng(seed);
+    for (int32_t robot = 0; robot < 12; ++robot) {
+      const auto cell = static_cast<int32_t>(rng.next() % 25);
+      const int32_t h = table.height(cell, table.last_use(cell) + 1);
+      const Op op = h > 0 && rng.next() % 2 ? Op::Remove : Op::Add;
+      const coordinator::TripRequest q{robot, op, cell, static_cast<int64_t>(rng.next() % 8)};
+      const auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30);
+      const int64_t horizon = table.quiet_from() + 4 * 25 + 8;
+      const int64_t best = earliest_return(table, q, horizon);
+      if (!trip) {  // then there is none on the grid the world settles to
+        coordinator::TripRequest quiet = q;
+        quiet.earliest = std::max(q.earliest, table.quiet_from());
+        EXPECT_EQ(earliest_return(table, quiet, horizon), -1) << "seed " << seed;
+        continue;
+      }
+      ASSERT_TRUE(coordinator::trip_fits(table, q, trip->events)) << "seed " << seed;
+      // Optimal among trips leaving from trip->start, and never better than
+      // the optimum of all.
+      coordinator::TripRequest from_start = q;
+      from_start.earliest = trip->start;
+      EXPECT_EQ(trip->end, earliest_return(table, from_start, horizon))
+          << "seed " << seed << " robot " << robot;
+      EXPECT_GE(trip->end, best);
+      ++compared;
+      if (trip->end - q.earliest > static_cast<int64_t>(trip->events.size())) ++waited;
+      // The replay is not a rubber stamp: one tick off breaks the trip.
+      auto broken = trip->events;
+      broken.front().tick = q.earliest - 1;
+      EXPECT_FALSE(coordinator::trip_fits(table, q, broken));
+      coordinator::reserve_trip(table, robot, *trip, q.earliest);
+    }
+  }
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(waited, 50);  // the trips really had to wait for each other
+}
+
 }  // namespace
 }  // namespace termes
 

@@ -1,6 +1,7 @@
 #include "termes/coordinator/Reservations.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace termes::coordinator {
@@ -36,6 +37,38 @@ bool Reservations::acted_around(int32_t cell, int64_t time) const {
     if (it->tick < time - 1) break;
   }
   return false;
+}
+
+void Reservations::free_times(int32_t cell, int64_t from, int32_t robot,
+                              std::vector<std::pair<int64_t, int64_t>>& out) const {
+  out.clear();
+  if (parked_[cell] != kNobody && parked_[cell] != robot) return;
+  const auto& s = stays_[cell];
+  const auto& ch = changes_[cell];
+  auto si = std::lower_bound(s.begin(), s.end(), from,
+                             [](const Stay& a, int64_t t) { return a.time < t; });
+  // An action at tick t blocks times t and t + 1.
+  auto ci = std::lower_bound(ch.begin(), ch.end(), from - 1,
+                             [](const Change& a, int64_t t) { return a.tick < t; });
+  int64_t next_free = from;                 // the first time not yet known to be blocked
+  auto block = [&](int64_t a, int64_t b) {  // times [a, b] are blocked
+    if (a > next_free) out.emplace_back(next_free, a - 1);
+    next_free = std::max(next_free, b + 1);
+  };
+  while (si != s.end() || ci != ch.end()) {
+    if (si != s.end() && si->robot == robot) {
+      ++si;
+      continue;
+    }
+    if (ci == ch.end() || (si != s.end() && si->time <= ci->tick)) {
+      block(si->time, si->time);
+      ++si;
+    } else {
+      block(ci->tick, ci->tick + 1);
+      ++ci;
+    }
+  }
+  out.emplace_back(next_free, std::numeric_limits<int64_t>::max());
 }
 
 void Reservations::reserve_position(int32_t robot, int32_t cell, int64_t time) {

@@ -82,8 +82,20 @@ SeenTable& seen_table() {
   return table;
 }
 
+// A time range [from, to] in which a cell is free for the searching robot:
+// nobody else stands on it and no block action is near it. Every height
+// change on a cell makes the ticks around it unsafe, so a cell's height is
+// constant over each of its safe intervals.
+struct Interval {
+  int64_t from;
+  int64_t to;
+  int32_t height;
+};
+
 struct Node {
-  int64_t time;
+  int64_t time;  ///< arrival: the robot is here at the start of tick `time`
+  int64_t from;  ///< the safe interval it arrived in: [from, until]
+  int64_t until;
   int32_t cell;
   int32_t parent;
   int8_t acted;
@@ -91,6 +103,13 @@ struct Node {
   int32_t on_grid = 0;  ///< ticks spent on the grid so far: the tie-breaking cost
 };
 
+// Safe-interval path planning (Phillips and Likhachev, 2011) over (cell or
+// reservoir, safe interval, acted yet): a state is reached at the earliest
+// time of its interval, and waiting is folded into the transitions, so a
+// trip that waits a hundred ticks for a busy lane costs as many states as
+// the lane has gaps, not a hundred layers of the grid. Earliest arrival is
+// optimal per state, since the robot can always wait out the rest of an
+// interval where it is.
 class Search {
  public:
   Search(const Reservations& table, const TripRequest& req)
@@ -108,18 +127,17 @@ class Search {
     // Nobody else touches the target from action_from_ on, so the height the
     // robot must stand at is known now: level with it to add, one below to
     // remove.
-    const int32_t target = table.height(req.cell, action_from_);
-    stand_height_ = req.evacuate() ? 0 : req.op == Op::Add ? target : target - 1;
+    target_height_ = table.height(req.cell, action_from_);
+    stand_height_ = req.evacuate() ? 0 : req.op == Op::Add ? target_height_ : target_height_ - 1;
+    target_free_ = table.occupant(req.cell, action_from_) == kNobody &&
+                   (req.op == Op::Add || target_height_ >= 1);
     outside_ok_ = g_.is_boundary(req.cell) && stand_height_ == 0;
     // Climbing to the standing height takes a move per block past the first.
     const int32_t climb = std::max(best_nb_, stand_height_ - 1);
     min_in_ = outside_ok_ ? 0 : 1 + climb;
     out_after_ = climb + 1;
-    // Boundary cells, most promising first, for entering lazily.
     for (int32_t c = 0; c < g_.cells(); ++c)
       if (g_.is_boundary(c)) entries_.push_back(c);
-    std::stable_sort(entries_.begin(), entries_.end(),
-                     [&](int32_t a, int32_t b) { return entry_heuristic(a) < entry_heuristic(b); });
   }
 
   int64_t min_in() const { return min_in_; }
@@ -156,23 +174,26 @@ class Search {
                                  int64_t end_before = std::numeric_limits<int64_t>::max()) {
     nodes_.clear();
     seen_.clear();
-    cursors_.clear();
     open_ = {};
     t0_ = start;
-    quiet_ = std::max({t_.quiet_from(), action_from_, start});
-    push(Node{start, req_.evacuate() ? req_.start_cell : kOff, -1,
-              static_cast<int8_t>(req_.evacuate() ? 1 : 0), Step::Start});
+    intervals_.assign(static_cast<size_t>(g_.cells()), {});
+    computed_.assign(static_cast<size_t>(g_.cells()), 0);
+    if (req_.evacuate()) {
+      // The robot stands on its cell now; it has that cell until someone
+      // else is promised it, or must leave at once.
+      int64_t until = start;
+      for (const Interval& iv : intervals(req_.start_cell))
+        if (iv.from <= start && start <= iv.to) until = iv.to;
+      push(Node{start, start, until, req_.start_cell, -1, 1, Step::Start});
+    } else {
+      push(Node{start, start, kForever, kOff, -1, 0, Step::Start});
+    }
     int64_t expansions = 0;
     while (!open_.empty()) {
       const auto [f, on_grid, neg_time, id] = open_.top();
       open_.pop();
       // Every trip left ends at f or later: none beats the bound.
       if (f + t0_ >= end_before) return std::nullopt;
-      if (id < 0) {  // the next boundary cell an off-grid robot could enter
-        if (++expansions > max_expansions) return std::nullopt;
-        enter_next(-id - 1);
-        continue;
-      }
       const Node n = nodes_[id];
       SeenTable::Slot& b = seen_.at(key(n));
       if (b.closed || b.time != n.time || b.on_grid != n.on_grid) continue;  // stale
@@ -185,21 +206,20 @@ class Search {
   }
 
  private:
-  int32_t height(int32_t cell, int64_t time, bool acted) const {
-    return t_.height(cell, time) + (acted && cell == req_.cell ? delta_ : 0);
+  static constexpr int64_t kForever = std::numeric_limits<int64_t>::max() / 4;
+
+  int32_t own_delta(int32_t cell, bool acted) const {
+    return acted && cell == req_.cell ? delta_ : 0;
   }
-  // Nobody else may be on `cell` at `time`, and no block action forbids it.
-  bool free_at(int32_t cell, int64_t time) const {
-    const int32_t o = t_.occupant(cell, time);
-    return (o == kNobody || o == req_.robot) && !t_.acted_around(cell, time);
-  }
-  bool can_act(int32_t stand_height, int64_t tick) const {
-    if (tick < action_from_) return false;
-    const int32_t target = t_.height(req_.cell, tick);
-    const bool legal =
-        req_.op == Op::Add ? stand_height == target : target >= 1 && stand_height == target - 1;
-    return legal && t_.occupant(req_.cell, tick) == kNobody &&
-           t_.occupant(req_.cell, tick + 1) == kNobody;
+  // The safe intervals of `cell` from t0_ on, computed once per search.
+  const std::vector<Interval>& intervals(int32_t cell) {
+    auto& out = intervals_[static_cast<size_t>(cell)];
+    if (computed_[static_cast<size_t>(cell)]) return out;
+    computed_[static_cast<size_t>(cell)] = 1;
+    t_.free_times(cell, t0_, req_.robot, spans_);
+    for (const auto& [from, to] : spans_)
+      out.push_back(Interval{from, std::min(to, kForever), t_.height(cell, from)});
+    return out;
   }
   // Ticks still needed at least, from `cell` at height `h`: every move
   // changes the height by at most one, and the exit is at height <= 1.
@@ -214,18 +234,13 @@ class Search {
     if (outside_ok_) rest = std::min(rest, out + 1);
     return rest;
   }
-  int64_t heuristic(const Node& n) const {
-    return heuristic(n.cell, n.cell == kOff ? 0 : height(n.cell, n.time, n.acted), n.acted);
+  int32_t height_of(const Node& n) const {
+    return n.cell == kOff ? 0 : t_.height(n.cell, n.time) + own_delta(n.cell, n.acted);
   }
-  // A lower bound for entering boundary cell b at any time: it is at most
-  // one block high when a robot steps onto it.
-  int64_t entry_heuristic(int32_t b) const {
-    return heuristic(b, std::min(1, stand_height_), false);
-  }
-  // States after the world goes quiet are merged across time: arriving
-  // earlier at a static world is never worse.
+  // A state is a cell's safe interval (told apart by its start) and whether
+  // the block action is done; the reservoir has one interval.
   uint64_t key(const Node& n) const {
-    const int64_t layer = std::min(n.time, quiet_) - t0_;
+    const int64_t layer = n.cell == kOff ? 0 : n.from - t0_;
     return (static_cast<uint64_t>(layer) * 2 + static_cast<uint64_t>(n.acted)) *
                static_cast<uint64_t>(g_.cells() + 1) +
            static_cast<uint64_t>(n.cell + 1);
@@ -234,66 +249,69 @@ class Search {
   // ticks it spends on the grid, so that it waits in the reservoir, where it
   // blocks nobody, rather than on a cell.
   void push(Node n) {
-    const auto parent_on_grid = n.parent >= 0 ? nodes_[n.parent].on_grid : 0;
-    const bool was_on = n.parent >= 0 && nodes_[n.parent].cell != kOff;
-    n.on_grid = parent_on_grid + (was_on ? 1 : 0);
+    if (n.parent >= 0) {
+      const Node& p = nodes_[n.parent];
+      n.on_grid = p.on_grid + (p.cell != kOff ? static_cast<int32_t>(n.time - p.time) : 0);
+    }
     auto [b, fresh] = seen_.find_or_insert(key(n));
     if (!fresh && (b->closed || std::pair(b->time, b->on_grid) <= std::pair(n.time, n.on_grid)))
       return;
     b->time = n.time;
     b->on_grid = n.on_grid;
     nodes_.push_back(n);
-    const int64_t f = (n.time - t0_) + heuristic(n);
+    const int64_t f = (n.time - t0_) + heuristic(n.cell, height_of(n), n.acted);
     open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
+  }
+  // The earliest tick >= `tick` at which the robot, standing at
+  // `stand_height`, may do its block action: the target is at its final
+  // height from action_from_ on, and nobody else is promised it.
+  int64_t act_tick(int32_t stand_height, int64_t tick) const {
+    if (!target_free_ || stand_height != stand_height_) return kForever;
+    return std::max(tick, action_from_);
+  }
+  // Into every safe interval of `to` that the robot, at `to` from tick
+  // `earliest` + 1 and at its current place until `until` + 1, can reach.
+  template <typename Legal>
+  void step_into(int32_t id, const Node& n, int32_t to, Step step, int64_t earliest, int64_t until,
+                 Legal legal) {
+    for (const Interval& iv : intervals(to)) {
+      if (iv.to < earliest + 1) continue;
+      if (iv.from > until + 1) break;
+      const int64_t tick = std::max(earliest, iv.from - 1);
+      if (tick > until || !legal(iv.height + own_delta(to, n.acted), tick)) continue;
+      push(Node{tick + 1, iv.from, iv.to, to, id, n.acted, step});
+    }
   }
   void expand(int32_t id, const Node& n) {
     const int64_t t = n.time;
     if (n.cell == kOff) {
-      if (t < quiet_) push(Node{t + 1, kOff, id, n.acted, Step::Wait});
-      if (!n.acted && outside_ok_ && can_act(0, t)) push(Node{t + 1, kOff, id, 1, Step::Act});
-      // Entering is generated lazily, best boundary cell first: an
-      // off-grid state has as many successors as the boundary has cells,
-      // and the search needs only the first few.
-      if (!entries_.empty()) push_cursor(Cursor{id, 0});
+      if (!n.acted && outside_ok_) {
+        const int64_t tick = act_tick(0, t);
+        if (tick < kForever) push(Node{tick + 1, t0_, kForever, kOff, id, 1, Step::Act});
+      }
+      for (int32_t b : entries_)
+        step_into(id, n, b, Step::Enter, t, kForever, [](int32_t h, int64_t) { return h <= 1; });
       return;
     }
-    const int32_t here = height(n.cell, t, n.acted);
-    if (free_at(n.cell, t + 1)) {
-      push(Node{t + 1, n.cell, id, n.acted, Step::Wait});
-      if (!n.acted && g_.adjacent(n.cell, req_.cell) && can_act(here, t))
-        push(Node{t + 1, n.cell, id, 1, Step::Act});
+    const int32_t here = height_of(n);
+    if (!n.acted && g_.adjacent(n.cell, req_.cell)) {
+      // The robot stays on its cell through the action and the tick after.
+      const int64_t tick = act_tick(here, t);
+      if (tick < n.until) push(Node{tick + 1, n.from, n.until, n.cell, id, 1, Step::Act});
     }
-    if (g_.is_boundary(n.cell) && WorldEntry(here))
-      push(Node{t + 1, kOff, id, n.acted, Step::Exit});
+    if (g_.is_boundary(n.cell) && here <= 1)
+      push(Node{t + 1, t0_, kForever, kOff, id, n.acted, Step::Exit});
     int32_t nb[4];
     const int k = g_.neighbours(n.cell, nb);
     for (int i = 0; i < k; ++i) {
       const int32_t b = nb[i];
-      if (std::abs(height(b, t, n.acted) - here) > 1 || !free_at(b, t + 1)) continue;
-      const int32_t o = t_.occupant(b, t);  // swapping with o?
-      if (o != kNobody && o != req_.robot && t_.occupant(n.cell, t + 1) == o) continue;
-      push(Node{t + 1, b, id, n.acted, Step::Move});
+      step_into(id, n, b, Step::Move, t, n.until, [&](int32_t h, int64_t tick) {
+        if (std::abs(h - here) > 1) return false;
+        // Swapping places with whoever leaves b for this cell?
+        const int32_t o = t_.occupant(b, tick);
+        return o == kNobody || o == req_.robot || t_.occupant(n.cell, tick + 1) != o;
+      });
     }
-  }
-  static bool WorldEntry(int32_t h) { return h <= 1; }
-
-  struct Cursor {
-    int32_t off_node;  // the off-grid state it enters from
-    int32_t next;      // index into entries_
-  };
-  void push_cursor(Cursor c) {
-    const Node& n = nodes_[c.off_node];
-    const int64_t f = (n.time + 1 - t0_) + entry_heuristic(entries_[c.next]);
-    cursors_.push_back(c);
-    open_.emplace(f, n.on_grid, -(n.time + 1), -static_cast<int32_t>(cursors_.size()));
-  }
-  void enter_next(int32_t cursor) {
-    const Cursor c = cursors_[cursor];
-    const Node n = nodes_[c.off_node];
-    const int32_t b = entries_[c.next];
-    if (WorldEntry(height(b, n.time, n.acted)) && free_at(b, n.time + 1))
-      push(Node{n.time + 1, b, c.off_node, n.acted, Step::Enter});
-    if (c.next + 1 < static_cast<int32_t>(entries_.size())) push_cursor({c.off_node, c.next + 1});
   }
 
   PlannedTrip build(int32_t id, int64_t expansions) const {
@@ -302,9 +320,8 @@ class Search {
     trip.expansions = expansions;
     for (int32_t i = id; nodes_[i].parent >= 0; i = nodes_[i].parent) {
       const Node& n = nodes_[i];
-      const Node& p = nodes_[n.parent];
       ScheduleEvent e;
-      e.tick = p.time;
+      e.tick = n.time - 1;  // every action takes the tick before its arrival
       e.robot = req_.robot;
       switch (n.step) {
         case Step::Wait:
@@ -321,7 +338,7 @@ class Search {
         case Step::Act:
           e.action = req_.op == Op::Add ? RobotAction::Place : RobotAction::Remove;
           e.cell = req_.cell;
-          trip.action_tick = p.time;
+          trip.action_tick = e.tick;
           break;
         case Step::Exit: e.action = RobotAction::Exit; break;
       }
@@ -336,22 +353,109 @@ class Search {
   TripRequest req_;
   int32_t delta_;
   bool outside_ok_ = false;
+  bool target_free_ = true;
   int32_t best_nb_ = 0;
   int64_t min_in_ = 0;
+  int32_t target_height_ = 0;
   int32_t stand_height_ = 0;
   int64_t out_after_ = 0;
   int64_t action_from_ = 0;
   int64_t t0_ = 0;
-  int64_t quiet_ = 0;
   std::vector<Node> nodes_;
   std::vector<int32_t> entries_;
-  std::vector<Cursor> cursors_;
+  std::vector<std::vector<Interval>> intervals_;
+  std::vector<char> computed_;
+  std::vector<std::pair<int64_t, int64_t>> spans_;
   SeenTable& seen_ = seen_table();
   using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
 };
 
+// Safe-interval search reaches every state as early as possible, so a trip
+// that must wait enters at once and waits on a cell, in everyone's way. Move
+// each wait on the grid to the reservoir where the table allows: start the
+// stretch of the trip before it later by as many ticks. The trip still ends
+// at the same, earliest, time.
+void defer_waits(const Reservations& table, const TripRequest& req, PlannedTrip& trip) {
+  if (req.evacuate()) return;
+  std::vector<ScheduleEvent>& ev = trip.events;
+  size_t entered = 0;  // the Enter that began the current stretch on the grid
+  for (size_t j = 1; j < ev.size(); ++j) {
+    if (ev[j - 1].action == RobotAction::Exit) continue;
+    if (ev[j - 1].action == RobotAction::Enter) entered = j - 1;
+    const int64_t gap = ev[j].tick - ev[j - 1].tick - 1;
+    if (ev[entered].action != RobotAction::Enter || gap <= 0) continue;
+    for (int64_t shift = gap; shift > 0; --shift) {
+      std::vector<ScheduleEvent> moved = ev;
+      for (size_t i = entered; i < j; ++i) moved[i].tick += shift;
+      if (trip_fits(table, req, moved)) {
+        ev = std::move(moved);
+        break;
+      }
+    }
+  }
+  for (const ScheduleEvent& e : ev)
+    if (e.action == RobotAction::Place || e.action == RobotAction::Remove)
+      trip.action_tick = e.tick;
+}
+
 }  // namespace
+
+bool trip_fits(const Reservations& table, const TripRequest& req,
+               const std::vector<ScheduleEvent>& events) {
+  const Grid& g = table.grid();
+  const int32_t delta = req.evacuate() ? 0 : req.op == Op::Add ? 1 : -1;
+  bool acted = req.evacuate();
+  int32_t pos = req.evacuate() ? req.start_cell : kOff;
+  int64_t time = req.earliest;  // the robot is at pos from `time` on
+  auto height = [&](int32_t cell, int64_t t) {
+    return table.height(cell, t) + (acted && cell == req.cell ? delta : 0);
+  };
+  auto free_at = [&](int32_t cell, int64_t t) {
+    const int32_t o = table.occupant(cell, t);
+    return (o == kNobody || o == req.robot) && !table.acted_around(cell, t);
+  };
+  for (const ScheduleEvent& e : events) {
+    if (e.tick < time) return false;
+    if (pos != kOff)
+      for (int64_t t = time; t <= e.tick; ++t)
+        if (!free_at(pos, t)) return false;
+    const int32_t here = pos == kOff ? 0 : height(pos, e.tick);
+    switch (e.action) {
+      case RobotAction::Enter:
+        if (pos != kOff || !g.is_boundary(e.cell) || height(e.cell, e.tick) > 1) return false;
+        pos = e.cell;
+        break;
+      case RobotAction::Move: {
+        if (pos == kOff || !g.adjacent(pos, e.cell) || std::abs(height(e.cell, e.tick) - here) > 1)
+          return false;
+        const int32_t o = table.occupant(e.cell, e.tick);
+        if (o != kNobody && o != req.robot && table.occupant(pos, e.tick + 1) == o) return false;
+        pos = e.cell;
+        break;
+      }
+      case RobotAction::Place:
+      case RobotAction::Remove: {
+        if (acted || e.cell != req.cell || e.tick <= table.last_use(req.cell)) return false;
+        if (pos == kOff ? !g.is_boundary(req.cell) : !g.adjacent(pos, req.cell)) return false;
+        const int32_t target = table.height(req.cell, e.tick);
+        const bool add = e.action == RobotAction::Place;
+        if (add != (req.op == Op::Add) || here != (add ? target : target - 1)) return false;
+        if (table.occupant(req.cell, e.tick) != kNobody ||
+            table.occupant(req.cell, e.tick + 1) != kNobody)
+          return false;
+        acted = true;
+        break;
+      }
+      case RobotAction::Exit:
+        if (pos == kOff || !g.is_boundary(pos) || here > 1) return false;
+        pos = kOff;
+        break;
+    }
+    time = e.tick + 1;
+  }
+  return pos == kOff && acted;
+}
 
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
                                      int64_t max_expansions, int64_t end_before) {
@@ -361,12 +465,18 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
   const int64_t start = request.evacuate()
                             ? request.earliest
                             : std::max(request.earliest, search.action_from() - search.walk_in());
-  if (auto trip = search.run(start, max_expansions, end_before)) return trip;
+  if (auto trip = search.run(start, max_expansions, end_before)) {
+    trip->start = start;
+    defer_waits(table, request, *trip);
+    return trip;
+  }
   if (end_before != std::numeric_limits<int64_t>::max()) return std::nullopt;
   const int64_t quiet = std::max(request.earliest, table.quiet_from());
   auto trip = search.run(quiet, int64_t{1} << 40);
   if (trip) {
     trip->waited_for_quiet = true;
+    trip->start = quiet;
+    defer_waits(table, request, *trip);
   }
   return trip;
 }

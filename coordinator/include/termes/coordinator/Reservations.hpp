@@ -29,6 +29,11 @@ class Reservations {
   /// True if a block action on `cell` at tick `time - 1` or `time` forbids
   /// anyone from standing there at `time`.
   bool acted_around(int32_t cell, int64_t time) const;
+  /// The maximal time spans [a, b], from `from` on, in which `cell` is free
+  /// for `robot`: nobody else on it and no block action forbidding it. The
+  /// last span ends at the largest int64_t.
+  void free_times(int32_t cell, int64_t from, int32_t robot,
+                  std::vector<std::pair<int64_t, int64_t>>& out) const;
   /// Latest time at which a promised walk or action depends on `cell`'s height.
   int64_t last_use(int32_t cell) const { return last_use_[cell]; }
   /// From this time on, every promised trip is over: the grid is empty and

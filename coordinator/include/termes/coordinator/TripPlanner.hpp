@@ -28,6 +28,10 @@ struct TripRequest {
 struct PlannedTrip {
   std::vector<ScheduleEvent> events;  ///< in tick order; waits are implicit
   int64_t action_tick = 0;
+  /// The search let the robot leave the reservoir no earlier than this:
+  /// `earliest`, or later when leaving sooner would only mean waiting on the
+  /// grid until the target is free.
+  int64_t start = 0;
   int64_t end = 0;                ///< time the robot is back off-grid
   int64_t expansions = 0;         ///< search effort, for the coordinator's statistics
   bool waited_for_quiet = false;  ///< the search gave up and the trip starts at quiet_from()
@@ -46,6 +50,12 @@ struct PlannedTrip {
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
                                      int64_t max_expansions,
                                      int64_t end_before = std::numeric_limits<int64_t>::max());
+
+/// True if `events`, one robot's trip for `request` from `request.earliest`,
+/// obey the world's rules and every promise in `table`: a replay of the
+/// trip against the table, independent of how it was searched.
+bool trip_fits(const Reservations& table, const TripRequest& request,
+               const std::vector<ScheduleEvent>& events);
 
 /// Writes the trip into the table: the robot's cells at every time, and its
 /// block action.
