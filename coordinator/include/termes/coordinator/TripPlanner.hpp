@@ -37,16 +37,21 @@ struct PlannedTrip {
   bool waited_for_quiet = false;  ///< the search gave up and the trip starts at quiet_from()
 };
 
-/// Space-time A* over (cell or reservoir, time, acted yet) against the
-/// reservation table, minimising the time the robot is back off-grid. The
+/// Safe-interval path planning against the reservation table: A* over
+/// (cell or reservoir, safe interval, acted yet), where a safe interval is a
+/// maximal stretch of time in which nobody else is promised the cell and its
+/// height is fixed, and every state is reached as early as it can be. It
+/// minimises the time the robot is back off-grid, then moves any wait the
+/// search left on the grid to the reservoir where the table allows. The
 /// robot may take any legal walk on the heights as they will be, wait on a
-/// cell, or wait off-grid, where nobody collides. Past quiet_from() the world
-/// is static, so states there are merged across time and the search is
-/// finite. If `max_expansions` runs out it plans again from quiet_from(),
-/// which always succeeds when the trip is legal on the heights the world
-/// settles to. Returns nullopt only if it is not. With `end_before`, it
-/// looks only for a trip back before that time (no fallback), and returns
-/// nullopt as soon as none can be: a cheap way to compare alternatives.
+/// cell, or wait off-grid, where nobody collides. A trip leaves no earlier
+/// than the target's first free tick minus the shortest walk to it (see
+/// PlannedTrip::start). If `max_expansions` runs out it plans again from
+/// quiet_from(), which always succeeds when the trip is legal on the heights
+/// the world settles to. Returns nullopt only if it is not. With
+/// `end_before`, it looks only for a trip back before that time (no
+/// fallback), and returns nullopt as soon as none can be: a cheap way to
+/// compare alternatives.
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
                                      int64_t max_expansions,
                                      int64_t end_before = std::numeric_limits<int64_t>::max());
