@@ -1,17 +1,20 @@
 #!/bin/bash
 # Fault 3: SIGKILL of a random agent process every few seconds during a
 # build, over loopback. Six agents of one robot each; after each kill, once
-# the coordinator has declared the robot lost, the agent is started again
-# with the same id and its robot rejoins from the reservoir.
+# the coordinator has declared the robot lost, the agent is started again,
+# with the same robot id after odd kills and a new one after even kills,
+# and its robot rejoins from the reservoir. A restarted reader can miss an
+# assignment published before it matched; the coordinator publishes an
+# unanswered assignment again after a second.
 #
 #   agent_kills.sh TERMES CHECKER LINK DATA_DIR PROFILES_DIR RESULTS_DIR DOMAIN
 termes=$1 checker=$2 linker=$3 data=$4 profiles=$5 results=$6 domain=$7
 name=agent_kills
 . "$(dirname "$0")/lib.sh"
 fault_init
-kills=3 every=4
-record injects "SIGKILL of a random one of 6 agent processes every $every s ($kills kills), each started again with a new robot once the old one is declared lost"
-record holds "every kill detected; work reassigned; the replacement robot joins; build completes; target reached; nothing applied twice; no rejection"
+kills=${TERMES_FAULT_KILLS:-3} every=4
+record injects "SIGKILL of a random one of 6 agent processes every $every s ($kills kills), each started again once the old robot is declared lost: with the same robot id after odd kills, a new id after even kills"
+record holds "every kill detected; work reassigned; the restarted robot joins and works; build completes; target reached; nothing applied twice; no rejection"
 
 input=$data/taj_mahal.txt
 common=(--domain "$domain" --profile loopback --partition "faults-$$" --max-seconds 85)
@@ -33,10 +36,12 @@ for ((i = 1; i <= kills; ++i)); do
   kill -0 "$coordinator_pid" 2> /dev/null || die "the build ended before kill $i; make it longer"
   k=$((RANDOM % 6)) r=${id[$k]}
   lines=$(grep -c 'resumed at tick' "$dir/coordinator.err")
+  losses=$(grep -c "robot $r lost" "$dir/coordinator.err")
+  drops=$(grep -cE "robot $r (vanished|removed|was never)" "$dir/world.err")
   kill -KILL "${agent[$k]}"
   killed=$(now_ms)
   echo "agent_kills: kill $i: agent $k (robot $r) at world tick $(world_tick)"
-  wait_log "$dir/coordinator.err" "robot $r lost" 10 || die "robot $r was not declared lost"
+  wait_more "$dir/coordinator.err" "robot $r lost" "$losses" 10 || die "robot $r was not declared lost"
   lost=$(grep "robot $r lost" "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
   detect+=("$(secs "$killed" "$lost")")
   # Reassigned: the coordinator resumes with the robots left.
@@ -47,9 +52,10 @@ for ((i = 1; i <= kills; ++i)); do
   done
   resumed=$(grep 'resumed at tick' "$dir/coordinator.err" | tail -1 | cut -d' ' -f1)
   reassign+=("$(secs "$killed" "$resumed")")
-  wait_log "$dir/world.err" "robot $r (vanished|removed|was never)" 10 || die "the world never dropped robot $r"
-  # The agent comes back with a new robot: a replacement joins mid-build.
-  r=$next_id id[$k]=$next_id next_id=$((next_id + 1))
+  wait_more "$dir/world.err" "robot $r (vanished|removed|was never)" "$drops" 10 ||
+    die "the world never dropped robot $r"
+  # The agent comes back, as the same robot or a replacement joining mid-build.
+  if ((i % 2 == 0)); then r=$next_id id[$k]=$next_id next_id=$((next_id + 1)); fi
   joins=$(grep -c "robot $r joins at tick" "$dir/coordinator.err")
   restarted=$(now_ms)
   mv "$dir/agent$k.err" "$dir/agent$k.killed$i.err"
@@ -78,6 +84,7 @@ record detect_s "$(IFS=,; echo "${detect[*]}")"
 record reassign_s "$(IFS=,; echo "${reassign[*]}")"
 record rejoin_s "$(IFS=,; echo "${rejoin[*]}")"
 record wall_seconds "$(secs "$begin" "$end")"
+record resent_assignments "$(value_of "$dir/coordinator.out" resent_assignments)"
 for k in ticks operations robots_lost reassignments resumptions; do
   record "$k" "$(value_of "$dir/coordinator.out" $k)"
 done

@@ -98,6 +98,15 @@ wait_log() {
     sleep 0.05
   done
 }
+# wait_more FILE REGEX COUNT SECONDS: until more than COUNT lines of FILE
+# match REGEX (a robot id used again logs the same lines again).
+wait_more() {
+  local end=$(($(now_ms) + $4 * 1000))
+  until [ "$(grep -cE "$2" "$1" 2> /dev/null)" -gt "$3" ]; do
+    [ "$(now_ms)" -lt $end ] || return 1
+    sleep 0.05
+  done
+}
 # The stamp (ms) of the first line of FILE matching REGEX, or empty.
 stamp_of() { grep -E "$2" "$1" 2> /dev/null | head -1 | cut -d' ' -f1; }
 # The value of KEY in the "name: k=v ..." summary line of FILE.

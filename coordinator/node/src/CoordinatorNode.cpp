@@ -21,8 +21,8 @@
 #include "termes/core/PlanFile.hpp"
 #include "termes/core/ScheduleFile.hpp"
 #include "termes/core/StructureFile.hpp"
-#include "termes/dds/GuardedType.hpp"
 #include "termes/dds/Convert.hpp"
+#include "termes/dds/GuardedType.hpp"
 #include "termes/dds/Participant.hpp"
 #include "termes/dds/RobotRoster.hpp"
 #include "termes/planner/Planner.hpp"
@@ -98,7 +98,18 @@ struct Outstanding {
   ScheduleEvent event;  ///< with the build's own tick
   Clock::time_point sent;
   std::optional<dds::ActionStatus> status;
+  wire::Assignment_ sample;                  ///< as published, to publish again
+  Clock::time_point last_sent{};             ///< when it was last published
+  std::chrono::duration<double> expected{};  ///< how long the action should take
+  int32_t sends = 1;
 };
+
+/// An assignment unanswered for this long (or twice its action's expected
+/// time, if longer) is published again. A reader matched after the first
+/// write never sees it (volatile durability), e.g. a restarted agent's;
+/// agents never act twice on one sequence number and answer a repeat with
+/// the result they already have.
+constexpr auto kResendAfter = std::chrono::seconds(1);
 
 class CoordinatorNode {
  public:
@@ -134,7 +145,10 @@ class CoordinatorNode {
     while (true) {
       pump();
       if (awaiting_) {
-        if (!tick_settled()) continue;
+        if (!tick_settled()) {
+          resend_overdue();
+          continue;
+        }
         finish_tick();
       }
       if (!lost_.empty() || needs_resume_) resume_after_loss();
@@ -217,13 +231,19 @@ class CoordinatorNode {
         continue;
       }
       const auto it = outstanding_.find(r->robot);
+      // The same answer again (the agent repeats itself until the world
+      // settles, and answers an assignment published twice twice).
+      if (it != outstanding_.end() && it->second.assignment.sequence == r->sequence &&
+          it->second.status == r->status)
+        continue;
       if (it == outstanding_.end() || it->second.assignment.sequence != r->sequence ||
           it->second.status) {
         // A re-delivery, the answer to something long settled, or to an
         // assignment never sent: logged, and nothing changes.
-        refused(fmt::format("ActionResult_: robot {} answers sequence {}, which is not the "
-                            "assignment it has outstanding",
-                            r->robot, r->sequence));
+        refused(
+            fmt::format("ActionResult_: robot {} answers sequence {}, which is not the "
+                        "assignment it has outstanding",
+                        r->robot, r->sequence));
         continue;
       }
       it->second.status = r->status;
@@ -418,9 +438,15 @@ class CoordinatorNode {
           from >= 0 ? before.data()[from] : 0, e.cell >= 0 ? before.data()[e.cell] : 0);
       pose_[e.robot] = timed.after;
       seconds = std::max(seconds, timed.seconds);
-      outstanding_[e.robot] = {a, e, Clock::now(), std::nullopt};
+      const auto sent = Clock::now();
+      outstanding_[e.robot] = Outstanding{.assignment = a,
+                                          .event = e,
+                                          .sent = sent,
+                                          .sample = dds::to_wire(a, g),
+                                          .last_sent = sent,
+                                          .expected = std::chrono::duration<double>(timed.seconds)};
       note_issued(e);
-      if (!assignments_.write(dds::to_wire(a, g)))
+      if (!assignments_.write(outstanding_[e.robot].sample))
         throw Stop{kExitInternal,
                    fmt::format("Fast DDS refused assignment {} of robot {}", seq, e.robot)};
     }
@@ -454,6 +480,27 @@ class CoordinatorNode {
     };
     for (size_t i = 0; i < events.size(); ++i) visit(visit, i);
     return out;
+  }
+
+  void resend_overdue() {
+    const auto now = Clock::now();
+    for (auto& [robot, o] : outstanding_) {
+      if (o.status || lost_.count(robot)) continue;
+      const auto wait = std::max<std::chrono::duration<double>>(kResendAfter, 2 * o.expected);
+      if (now - o.last_sent < wait) continue;
+      if (o.sends == 1)
+        fmt::print(stderr,
+                   "termes coordinator: robot {} has not answered assignment {} (tick {}) after "
+                   "{:.1f} s; publishing it again\n",
+                   robot, o.assignment.sequence, o.assignment.tick,
+                   std::chrono::duration<double>(now - o.sent).count());
+      if (!assignments_.write(o.sample))
+        throw Stop{kExitInternal, fmt::format("Fast DDS refused assignment {} of robot {}",
+                                              o.assignment.sequence, robot)};
+      o.last_sent = now;
+      ++o.sends;
+      ++resent_;
+    }
   }
 
   bool tick_settled() const {
@@ -824,14 +871,14 @@ class CoordinatorNode {
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
         "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
         "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f} refused_samples={} "
-        "undecodable_samples={}\n",
+        "undecodable_samples={} resent_assignments={}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
         reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
         rtt_ms_.empty() ? 0.0 : 1e3 * cpu / static_cast<double>(rtt_ms_.size()),
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()),
-        refused_, dds::undecodable_samples().load());
+        refused_, dds::undecodable_samples().load(), resent_);
     std::fflush(stdout);
     return kExitBuilt;
   }
@@ -863,6 +910,7 @@ class CoordinatorNode {
   std::optional<dds::WorldSnapshot> world_;
   bool started_ = false;
   uint64_t rejected_at_start_ = 0;
+  int64_t resent_ = 0;  ///< assignments published again for want of an answer
   uint64_t world_ops_at_start_ = 0;
   int64_t offset_ = 0;  ///< world tick = build tick + offset_
   int64_t give_up_ = 0;
