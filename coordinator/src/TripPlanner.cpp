@@ -92,6 +92,42 @@ struct Interval {
   int32_t height;
 };
 
+// Safe intervals per cell for one search, kept from search to search (a
+// stamp marks the cells computed in this one) so as not to allocate a vector
+// per cell per trip.
+class IntervalCache {
+ public:
+  void begin(int32_t cells) {
+    if (lists_.size() < static_cast<size_t>(cells)) {
+      lists_.resize(static_cast<size_t>(cells));
+      stamps_.resize(static_cast<size_t>(cells), 0);
+    }
+    if (++stamp_ == 0) {
+      std::fill(stamps_.begin(), stamps_.end(), 0);
+      stamp_ = 1;
+    }
+  }
+  /// The list for `cell`, and whether it is fresh (emptied, to be filled).
+  std::pair<std::vector<Interval>&, bool> intervals(int32_t cell) {
+    auto& list = lists_[static_cast<size_t>(cell)];
+    if (stamps_[static_cast<size_t>(cell)] == stamp_) return {list, false};
+    stamps_[static_cast<size_t>(cell)] = stamp_;
+    list.clear();
+    return {list, true};
+  }
+  std::vector<std::pair<int64_t, int64_t>> spans;  ///< free_times' output, reused
+
+ private:
+  std::vector<std::vector<Interval>> lists_;
+  std::vector<uint32_t> stamps_;
+  uint32_t stamp_ = 0;
+};
+
+IntervalCache& interval_cache() {
+  static thread_local IntervalCache cache;
+  return cache;
+}
+
 struct Node {
   int64_t time;  ///< arrival: the robot is here at the start of tick `time`
   int64_t from;  ///< the safe interval it arrived in: [from, until]
@@ -176,8 +212,7 @@ class Search {
     seen_.clear();
     open_ = {};
     t0_ = start;
-    intervals_.assign(static_cast<size_t>(g_.cells()), {});
-    computed_.assign(static_cast<size_t>(g_.cells()), 0);
+    scratch_.begin(g_.cells());
     if (req_.evacuate()) {
       // The robot stands on its cell now; it has that cell until someone
       // else is promised it, or must leave at once.
@@ -213,11 +248,10 @@ class Search {
   }
   // The safe intervals of `cell` from t0_ on, computed once per search.
   const std::vector<Interval>& intervals(int32_t cell) {
-    auto& out = intervals_[static_cast<size_t>(cell)];
-    if (computed_[static_cast<size_t>(cell)]) return out;
-    computed_[static_cast<size_t>(cell)] = 1;
-    t_.free_times(cell, t0_, req_.robot, spans_);
-    for (const auto& [from, to] : spans_)
+    auto [out, fresh] = scratch_.intervals(cell);
+    if (!fresh) return out;
+    t_.free_times(cell, t0_, req_.robot, scratch_.spans);
+    for (const auto& [from, to] : scratch_.spans)
       out.push_back(Interval{from, std::min(to, kForever), t_.height(cell, from)});
     return out;
   }
@@ -363,9 +397,7 @@ class Search {
   int64_t t0_ = 0;
   std::vector<Node> nodes_;
   std::vector<int32_t> entries_;
-  std::vector<std::vector<Interval>> intervals_;
-  std::vector<char> computed_;
-  std::vector<std::pair<int64_t, int64_t>> spans_;
+  IntervalCache& scratch_ = interval_cache();
   SeenTable& seen_ = seen_table();
   using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
