@@ -16,12 +16,17 @@ struct SearchOptions {
       0;  ///< moves per thread; > 0 (with fixed threads) makes the result deterministic
   uint64_t seed = 1;
   int32_t threads = 0;              ///< 0 = one per hardware thread
-  int32_t kick_after = 400;         ///< non-improving moves before a kick
-  int32_t kick_moves = 6;           ///< random moves a kick applies unconditionally
+  int32_t kick_after = 800;         ///< non-improving moves before a kick
+  int32_t kick_moves = 4;           ///< random moves a kick applies unconditionally
   int32_t restart_after_kicks = 4;  ///< kicks before restarting from the best tree
   bool focus = true;                ///< draw moves near cells whose seed lists are non-zero
-  double start_temperature = 0.5;   ///< annealing: accept a move costing d more with prob.
-                                    ///< exp(-d/T), T falling linearly to 0
+  /// Annealing: accept a move costing d more with probability exp(-d/T), T
+  /// falling linearly to 0. Hot enough to climb over several operations
+  /// early; the restarts keep the walk near the best tree. Chosen together
+  /// with the kick sizes on Table 1 at 150,000 moves per thread: T0 = 0.5
+  /// with kicks of 6 after 400 gave a median row ratio of 0.757 on 9 of 9
+  /// seeds, this 0.739 on 8 of 9.
+  double start_temperature = 8.0;
 };
 
 /// How a search ended (a status value, not an exception).
