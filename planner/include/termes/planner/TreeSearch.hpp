@@ -23,9 +23,11 @@ struct SearchOptions {
   /// Annealing: accept a move costing d more with probability exp(-d/T), T
   /// falling linearly to 0. Hot enough to climb over several operations
   /// early; the restarts keep the walk near the best tree. Chosen together
-  /// with the kick sizes on Table 1 at 150,000 moves per thread: T0 = 0.5
-  /// with kicks of 6 after 400 gave a median row ratio of 0.757 on 9 of 9
-  /// seeds, this 0.739 on 8 of 9.
+  /// with the kick sizes on Table 1 at 150,000 moves per thread, seeds 1-9:
+  /// T0 = 0.5 with kicks of 6 after 400 gave a median row ratio of 0.737 to
+  /// 0.757 (0.749 on average), this 0.739 on 8 seeds and 0.750 on one. The
+  /// mean ratio over instances is unchanged (0.734): the gain is on the 60%
+  /// row's median instances, which the cold search left at 913-921.
   double start_temperature = 8.0;
 };
 
