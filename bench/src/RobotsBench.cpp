@@ -26,6 +26,8 @@ namespace termes::bench {
 namespace {
 
 constexpr std::array<int32_t, 7> kTeams = {1, 2, 3, 4, 8, 16, 32};
+// Team sizes at which the tree is chosen for the team.
+constexpr std::array<int32_t, 3> kTreeTeams = {1, 3, 8};
 
 struct Instance {
   std::string name;
@@ -78,7 +80,7 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   // The progress line counts simulations: every team on every instance, the
   // tree choices and the task sizes.
   const std::vector<Instance> all = instances(options);
-  const double total = static_cast<double>(all.size() * kTeams.size() + 5 + 5);
+  const double total = static_cast<double>(all.size() * kTeams.size() + 5 * kTreeTeams.size() + 5);
   double done = 0;
   ProgressLine progress("bench robots");
   render::LineChart makespans{.title = "Makespan against team size",
@@ -153,28 +155,43 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   }
 
   fmt::print(out,
-             "\nTree choice for the team (--objective makespan) at K = 8: every strategy but "
-             "tbt, simulated; rmst's single trunk against the fastest tree.\n\n");
-  fmt::print(
-      out, "| Instance | rmst ops | rmst makespan | best tree | its ops | its makespan | gain |\n");
-  fmt::print(out, "|---|---:|---:|---|---:|---:|---:|\n");
+             "\nTree choice for the team (--objective makespan) at K = 1, 3 and 8: every "
+             "strategy but tbt, simulated; rmst's single trunk against the fastest tree. "
+             "team speed-up = best makespan with 1 robot / best makespan with K, each over "
+             "the same trees (the search tree is planned anew each time, with a {:.0f} s "
+             "limit).\n\n",
+             options.search_seconds);
+  fmt::print(out,
+             "| Instance | K | rmst ops | rmst makespan | best tree | its ops | its makespan | "
+             "gain | team speed-up |\n");
+  fmt::print(out, "|---|---:|---:|---:|---|---:|---:|---:|---:|\n");
+  int team3_ok = 0, team8_ok = 0;
   for (const Instance& inst : all) {
     if (!inst.table2) continue;
-    progress.update(done / total, fmt::format("choosing a tree for {}", inst.name));
-    std::vector<sim::TreeTrial> trials;
-    planner::PlannerOptions base;
-    base.search.time_limit_seconds = options.search_seconds;
-    const Plan best = sim::plan_for_makespan(inst.input, base, {.robots = 8}, &trials);
-    ++done;
-    progress.done();
-    const auto rmst = std::find_if(trials.begin(), trials.end(),
-                                   [](const sim::TreeTrial& t) { return t.tree == "rmst"; });
-    const auto chosen = std::find_if(trials.begin(), trials.end(),
-                                     [&](const sim::TreeTrial& t) { return t.tree == best.tree; });
-    if (options.check && !sim::check_plan(best).ok()) ++illegal;
-    fmt::print(out, "| {} | {} | {} | {} | {} | {} | {:.2f} |\n", inst.name, rmst->operations,
-               rmst->makespan, chosen->tree, chosen->operations, chosen->makespan,
-               static_cast<double>(rmst->makespan) / static_cast<double>(chosen->makespan));
+    int64_t solo = 0;
+    for (int32_t k : kTreeTeams) {
+      progress.update(done / total, fmt::format("choosing a tree for {}, K = {}", inst.name, k));
+      std::vector<sim::TreeTrial> trials;
+      planner::PlannerOptions base;
+      base.search.time_limit_seconds = options.search_seconds;
+      const Plan best = sim::plan_for_makespan(inst.input, base, {.robots = k}, &trials);
+      ++done;
+      progress.done();
+      const auto rmst = std::find_if(trials.begin(), trials.end(),
+                                     [](const sim::TreeTrial& t) { return t.tree == "rmst"; });
+      const auto chosen = std::find_if(trials.begin(), trials.end(), [&](const sim::TreeTrial& t) {
+        return t.tree == best.tree;
+      });
+      if (options.check && !sim::check_plan(best).ok()) ++illegal;
+      if (k == 1) solo = chosen->makespan;
+      const double team = static_cast<double>(solo) / static_cast<double>(chosen->makespan);
+      if (k == 3 && team >= 2.5) ++team3_ok;
+      if (k == 8 && team >= 5.0) ++team8_ok;
+      fmt::print(out, "| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} |\n", inst.name, k,
+                 rmst->operations, rmst->makespan, chosen->tree, chosen->operations,
+                 chosen->makespan,
+                 static_cast<double>(rmst->makespan) / static_cast<double>(chosen->makespan), team);
+    }
   }
 
   fmt::print(out,
@@ -206,9 +223,11 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "makespan <= 1.3 LB for K <= 8 in {}/{} cells; 1-robot makespan within 5% of the "
              "plan's trip ticks: {}; disney_hall K=32 coordinator time per tick: median {:.4f} ms "
              "over all ticks (target < 1 ms), mean {:.3f} ms, median {:.3f} ms over ticks that "
-             "planned a trip\n",
+             "planned a trip; with the tree chosen for the team, team speed-up >= 2.5 at K=3 on "
+             "{}/{}, >= 5 at K=8 on {}/{}\n",
              speedup3_ok, table2_models, speedup8_ok, table2_models, ratio_ok, ratio_cells,
-             honest ? "yes" : "NO", disney_all_median_ms, disney_mean_ms, disney_median_ms);
+             honest ? "yes" : "NO", disney_all_median_ms, disney_mean_ms, disney_median_ms,
+             team3_ok, table2_models, team8_ok, table2_models);
   fmt::print(out, "illegal schedules or plans: {}\n", illegal);
   return illegal ? 1 : 0;
 }
