@@ -6,6 +6,7 @@
 
 #include "support/Matrices.hpp"
 #include "termes/core/RandomStructure.hpp"
+#include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/TaskGraph.hpp"
 #include "termes/sim/PlanChecker.hpp"
@@ -99,6 +100,34 @@ TEST(TaskGraph, BoundsOfALoneTower) {
   EXPECT_EQ(g.makespan_lower_bound(1), std::max(g.cell_chain_ticks, g.total_min_ticks));
   EXPECT_EQ(g.makespan_lower_bound(1000), g.cell_chain_ticks);
   EXPECT_GE(g.critical_path_ticks, g.tasks.back().work_ticks);
+}
+
+TEST(TaskGraph, ShortestWalksFollowTheHeightsCellsCanHave) {
+  // Every trip's bound is at least the geometric one (distance from the
+  // boundary, one block of climb per move), and on the Eiffel Tower, whose
+  // spire is reached only over ramp cells, the terrain makes it longer.
+  const Plan plan =
+      planner::make_plan(read_structure(std::string(TERMES_DATA_DIR) + "/eiffel.txt"));
+  const TaskGraph g = planner::build_task_graph(plan);
+  const Grid& grid = plan.workspace;
+  int64_t geometric_total = 0;
+  for (const auto& t : g.trips) {
+    if (t.min_in == 0) {
+      geometric_total += t.min_ticks;
+      continue;
+    }
+    const int32_t stand = t.op == Op::Add ? t.height : t.height - 1;
+    int32_t nb[4], best = grid.rows + grid.cols;
+    for (int i = 0, k = grid.neighbours(t.cell, nb); i < k; ++i) {
+      const int32_t r = grid.row(nb[i]), c = grid.col(nb[i]);
+      const int32_t edge = std::min({r, c, grid.rows - 1 - r, grid.cols - 1 - c});
+      best = std::min(best, 1 + std::max(edge, stand - 1));
+    }
+    EXPECT_GE(t.min_in, best);
+    EXPECT_LE(t.min_ticks, t.plan_ticks);
+    geometric_total += 2 * best + 1;
+  }
+  EXPECT_GT(g.total_min_ticks, geometric_total);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "termes/planner/TaskGraph.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "termes/planner/BlockReuse.hpp"
@@ -15,11 +16,72 @@ int32_t boundary_distance(const Grid& g, int32_t cell) {
   return std::min({r, c, g.rows - 1 - r, g.cols - 1 - c});
 }
 
+// Shortest conceivable walks, in ticks from entering, to standing on a cell
+// at a height. The coordinator does each cell's actions in plan order
+// (write-after-write edges here, and a new action goes after every promised
+// use of its cell), so whatever the schedule, a cell's height at any time is
+// one it has at some step of the plan: within [lo, hi] of its plan history.
+// A robot enters at height <= 1, and every move goes to a neighbour whose
+// height differs by at most one. Breadth-first search over (cell, height)
+// with heights in those ranges gives walks no schedule can beat; they also
+// respect the geometric bound max(boundary distance, climb), which they refine
+// where the tall cells lie far from the boundary or off the straight way.
+class WalkBound {
+ public:
+  WalkBound(const Grid& g, const Plan& plan) {
+    HeightMap h = plan.start();
+    lo_.assign(h.data(), h.data() + h.size());
+    hi_ = lo_;
+    for (const Action& a : plan.actions) {
+      int32_t& v = h.data()[a.cell];
+      v += a.op == Op::Add ? 1 : -1;
+      lo_[a.cell] = std::min(lo_[a.cell], v);
+      hi_[a.cell] = std::max(hi_[a.cell], v);
+    }
+    offset_.assign(static_cast<size_t>(g.cells()) + 1, 0);
+    for (int32_t c = 0; c < g.cells(); ++c) offset_[c + 1] = offset_[c] + hi_[c] - lo_[c] + 1;
+    dist_.assign(static_cast<size_t>(offset_.back()), -1);
+    std::vector<int64_t> queue;
+    for (int32_t c = 0; c < g.cells(); ++c)
+      if (g.is_boundary(c))
+        for (int32_t v = lo_[c]; v <= std::min(hi_[c], 1); ++v) {
+          dist_[index(c, v)] = 1;
+          queue.push_back(index(c, v));
+        }
+    int32_t nb[4];
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int64_t st = queue[q];
+      const auto c = static_cast<int32_t>(std::upper_bound(offset_.begin(), offset_.end(), st) -
+                                          offset_.begin() - 1);
+      const int32_t v = lo_[c] + static_cast<int32_t>(st - offset_[c]);
+      for (int i = 0, k = g.neighbours(c, nb); i < k; ++i) {
+        const int32_t y = nb[i];
+        for (int32_t w = std::max(lo_[y], v - 1); w <= std::min(hi_[y], v + 1); ++w)
+          if (dist_[index(y, w)] < 0) {
+            dist_[index(y, w)] = dist_[st] + 1;
+            queue.push_back(index(y, w));
+          }
+      }
+    }
+  }
+  /// Ticks from the reservoir to standing on `cell` at `height` (enter and
+  /// moves), or -1 if no walk is conceivable.
+  int32_t walk(int32_t cell, int32_t height) const {
+    if (height < lo_[cell] || height > hi_[cell]) return -1;
+    return dist_[index(cell, height)];
+  }
+
+ private:
+  int64_t index(int32_t cell, int32_t height) const { return offset_[cell] + height - lo_[cell]; }
+  std::vector<int32_t> lo_, hi_;
+  std::vector<int64_t> offset_;
+  std::vector<int32_t> dist_;
+};
+
 // Fills the shortest conceivable trip for an action on `cell` at `height`:
 // from outside if the world rules allow it there, else from the neighbour
-// nearest the boundary, and no fewer moves than the climb to the standing
-// height.
-void fill_min_ticks(const Grid& g, Trip& t) {
+// with the shortest conceivable walk in (WalkBound), and back the same way.
+void fill_min_ticks(const Grid& g, const WalkBound& walks, Trip& t) {
   const bool from_outside = g.is_boundary(t.cell) && ((t.op == Op::Add && t.height == 0) ||
                                                       (t.op == Op::Remove && t.height == 1));
   if (from_outside) {
@@ -32,11 +94,17 @@ void fill_min_ticks(const Grid& g, Trip& t) {
   const int32_t stand_height = t.op == Op::Add ? t.height : t.height - 1;
   int32_t nb[4];
   const int k = g.neighbours(t.cell, nb);
-  int32_t best = g.rows + g.cols;
-  for (int i = 0; i < k; ++i)
-    best = std::min(best, std::max(boundary_distance(g, nb[i]), stand_height - 1));
-  t.min_in = 1 + best;   // enter, then walk
-  t.min_out = best + 1;  // walk, then exit
+  int32_t best = std::numeric_limits<int32_t>::max();
+  for (int i = 0; i < k; ++i) {
+    const int32_t geometric = 1 + std::max(boundary_distance(g, nb[i]), stand_height - 1);
+    const int32_t w = walks.walk(nb[i], stand_height);
+    if (w >= 0) best = std::min(best, std::max(w, geometric));
+  }
+  if (best == std::numeric_limits<int32_t>::max())  // not in a legal plan; stay a bound
+    for (int i = 0; i < k; ++i)
+      best = std::min(best, 1 + std::max(boundary_distance(g, nb[i]), stand_height - 1));
+  t.min_in = best;   // enter, then walk
+  t.min_out = best;  // walk back, then exit
   t.min_ticks = t.min_in + 1 + t.min_out;
 }
 
@@ -53,6 +121,7 @@ TaskGraph build_task_graph(const Plan& plan, const TaskGraphOptions& options) {
   TaskGraph graph;
   graph.trips.reserve(plan.actions.size());
 
+  const WalkBound walks(g, plan);
   HeightMap heights = plan.start();
   int32_t* h = heights.data();
   std::vector<int32_t> last_writer(g.cells(), -1);       // task that last wrote each cell
@@ -82,7 +151,7 @@ TaskGraph build_task_graph(const Plan& plan, const TaskGraphOptions& options) {
     trip.stand = route.empty() ? kReservoir : route.back();
     trip.height = h[a.cell];
     trip.plan_ticks = route.empty() ? 1 : static_cast<int32_t>(2 * route.size() + 1);
-    fill_min_ticks(g, trip);
+    fill_min_ticks(g, walks, trip);
 
     // A trip joins the open task if it has the same operation and stands in
     // the subtree below the task's first standing cell.
