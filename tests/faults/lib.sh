@@ -98,6 +98,21 @@ wait_log() {
     sleep 0.05
   done
 }
+# restart_fleet COORDINATOR_LOG_NAME: the fleet of the restart tests on
+# Taj Mahal over loopback: a world with a state file, 2 agents of 3 robots
+# and a coordinator. Sets input, want (the plan's operations), common,
+# begin, world_pid and coordinator_pid.
+restart_fleet() {
+  input=$data/taj_mahal.txt
+  want=$(plan_operations "$input")
+  common=(--domain "$domain" --profile loopback --partition "faults-$$" --max-seconds 85)
+  begin=$(now_ms)
+  start world - world "$input" --state "$dir/world.json" "${common[@]}"
+  world_pid=$last_pid
+  for k in 0 3; do start "agent$k" - agent --id $k --count 3 --time-scale 0.002 "${common[@]}"; done
+  start "$1" - coordinator "$input" "${common[@]}"
+  coordinator_pid=$last_pid
+}
 # wait_more FILE REGEX COUNT SECONDS: until more than COUNT lines of FILE
 # match REGEX (a robot id used again logs the same lines again).
 wait_more() {

@@ -15,15 +15,7 @@ fault_init
 record injects "SIGKILL of the world at a random tick, twice, restarted after 1 s from its state file"
 record holds "world resumes from disk; blocks applied = plan operations (none lost or doubled); journal replays to the saved heights; target reached; no rejection"
 
-input=$data/taj_mahal.txt
-want=$(plan_operations "$input")
-common=(--domain "$domain" --profile loopback --partition "faults-$$" --max-seconds 85)
-begin=$(now_ms)
-start world - world "$input" --state "$dir/world.json" "${common[@]}"
-world_pid=$last_pid
-for k in 0 3; do start "agent$k" - agent --id $k --count 3 --time-scale 0.002 "${common[@]}"; done
-start coordinator - coordinator "$input" "${common[@]}"
-coordinator_pid=$last_pid
+restart_fleet coordinator
 resume=() at=()
 for i in 1 2; do
   t=$((i * 80 + RANDOM % 60))
