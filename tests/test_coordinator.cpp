@@ -270,13 +270,7 @@ TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
         continue;
       }
       ASSERT_TRUE(coordinator::trip_fits(table, q, trip->events)) << "seed " << seed;
-      // Optimal among trips leaving from trip->start, and never better than
-      // the optimum of all.
-      coordinator::TripRequest from_start = q;
-      from_start.earliest = trip->start;
-      EXPECT_EQ(trip->end, earliest_return(table, from_start, horizon))
-          << "seed " << seed << " robot " << robot;
-      EXPECT_GE(trip->end, best);
+      EXPECT_EQ(trip->end, best) << "seed " << seed << " robot " << robot;
       ++compared;
       if (trip->end - q.earliest > static_cast<int64_t>(trip->events.size())) ++waited;
       // The replay is not a rubber stamp: one tick off breaks the trip.

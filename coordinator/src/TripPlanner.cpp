@@ -177,34 +177,6 @@ class Search {
   }
 
   int64_t min_in() const { return min_in_; }
-  // Ticks from the reservoir to a standing cell by the shortest legal walk
-  // on the heights as they will be when the action may first happen; the
-  // lower bound min_in() if no standing cell is reachable on them.
-  int64_t walk_in() const {
-    if (outside_ok_) return 0;
-    const int32_t n = g_.cells();
-    std::vector<int32_t> dist(n, -1), queue;
-    queue.reserve(n);
-    auto h = [&](int32_t c) { return t_.height(c, action_from_); };
-    for (int32_t c = 0; c < n; ++c)
-      if (g_.is_boundary(c) && h(c) <= 1) {
-        dist[c] = 1;
-        queue.push_back(c);
-      }
-    int32_t nb[4];
-    for (size_t i = 0; i < queue.size(); ++i) {
-      const int32_t v = queue[i];
-      if (g_.adjacent(v, req_.cell) && h(v) == stand_height_) return dist[v];
-      const int k = g_.neighbours(v, nb);
-      for (int j = 0; j < k; ++j)
-        if (dist[nb[j]] < 0 && nb[j] != req_.cell && std::abs(h(nb[j]) - h(v)) <= 1) {
-          dist[nb[j]] = dist[v] + 1;
-          queue.push_back(nb[j]);
-        }
-    }
-    return min_in_;
-  }
-  int64_t action_from() const { return action_from_; }
 
   std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions,
                                  int64_t end_before = std::numeric_limits<int64_t>::max()) {
@@ -258,10 +230,22 @@ class Search {
   // Ticks still needed at least, from `cell` at height `h`: every move
   // changes the height by at most one, and the exit is at height <= 1.
   // Consistent, since a move changes each term by at most one.
-  int64_t heuristic(int32_t cell, int32_t h, bool acted) const {
-    if (cell == kOff) return acted ? 0 : outside_ok_ ? 1 : min_in_ + 1 + out_after_;
-    const int64_t out = std::max(boundary_distance(g_, cell), h - 1) + 1;
-    if (acted) return out;
+  // Before the action, also: it cannot happen before action_from_, and
+  // leaving from where it happens takes out_after_ ticks (none from the
+  // reservoir side). That term falls by one per tick, so it is consistent
+  // too, and it keeps the search from wandering while the target is busy.
+  int64_t heuristic(int32_t cell, int32_t h, bool acted, int64_t time) const {
+    if (acted) return heuristic_after(cell, h);
+    const int64_t wait = action_from_ - time + (outside_ok_ ? 1 : 1 + out_after_);
+    return std::max(wait, heuristic_before(cell, h));
+  }
+  int64_t heuristic_after(int32_t cell, int32_t h) const {
+    if (cell == kOff) return 0;
+    return std::max(boundary_distance(g_, cell), h - 1) + 1;
+  }
+  int64_t heuristic_before(int32_t cell, int32_t h) const {
+    if (cell == kOff) return outside_ok_ ? 1 : min_in_ + 1 + out_after_;
+    const int64_t out = heuristic_after(cell, h);
     const int64_t man =
         std::abs(g_.row(cell) - g_.row(req_.cell)) + std::abs(g_.col(cell) - g_.col(req_.cell));
     int64_t rest = std::max<int64_t>({man - 1, std::abs(h - stand_height_), 0}) + 1 + out_after_;
@@ -293,7 +277,7 @@ class Search {
     b->time = n.time;
     b->on_grid = n.on_grid;
     nodes_.push_back(n);
-    const int64_t f = (n.time - t0_) + heuristic(n.cell, height_of(n), n.acted);
+    const int64_t f = (n.time - t0_) + heuristic(n.cell, height_of(n), n.acted, n.time);
     open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
   }
   // The earliest tick >= `tick` at which the robot, standing at
@@ -492,13 +476,8 @@ bool trip_fits(const Reservations& table, const TripRequest& req,
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
                                      int64_t max_expansions, int64_t end_before) {
   Search search(table, request);
-  // Leaving earlier than the action's first possible tick minus the
-  // shortest walk in would only mean waiting on the grid.
-  const int64_t start = request.evacuate()
-                            ? request.earliest
-                            : std::max(request.earliest, search.action_from() - search.walk_in());
+  const int64_t start = request.earliest;
   if (auto trip = search.run(start, max_expansions, end_before)) {
-    trip->start = start;
     defer_waits(table, request, *trip);
     return trip;
   }
@@ -507,7 +486,6 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
   auto trip = search.run(quiet, int64_t{1} << 40);
   if (trip) {
     trip->waited_for_quiet = true;
-    trip->start = quiet;
     defer_waits(table, request, *trip);
   }
   return trip;

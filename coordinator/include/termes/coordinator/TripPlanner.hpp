@@ -28,10 +28,6 @@ struct TripRequest {
 struct PlannedTrip {
   std::vector<ScheduleEvent> events;  ///< in tick order; waits are implicit
   int64_t action_tick = 0;
-  /// The search let the robot leave the reservoir no earlier than this:
-  /// `earliest`, or later when leaving sooner would only mean waiting on the
-  /// grid until the target is free.
-  int64_t start = 0;
   int64_t end = 0;                ///< time the robot is back off-grid
   int64_t expansions = 0;         ///< search effort, for the coordinator's statistics
   bool waited_for_quiet = false;  ///< the search gave up and the trip starts at quiet_from()
@@ -44,13 +40,11 @@ struct PlannedTrip {
 /// minimises the time the robot is back off-grid, then moves any wait the
 /// search left on the grid to the reservoir where the table allows. The
 /// robot may take any legal walk on the heights as they will be, wait on a
-/// cell, or wait off-grid, where nobody collides. A trip leaves no earlier
-/// than the target's first free tick minus the shortest walk to it (see
-/// PlannedTrip::start). If `max_expansions` runs out it plans again from
-/// quiet_from(), which always succeeds when the trip is legal on the heights
-/// the world settles to. Returns nullopt only if it is not. With
-/// `end_before`, it looks only for a trip back before that time (no
-/// fallback), and returns nullopt as soon as none can be: a cheap way to
+/// cell, or wait off-grid, where nobody collides. If `max_expansions` runs
+/// out it plans again from quiet_from(), which always succeeds when the trip
+/// is legal on the heights the world settles to. Returns nullopt only if it
+/// is not. With `end_before`, it looks only for a trip back before that time
+/// (no fallback), and returns nullopt as soon as none can be: a cheap way to
 /// compare alternatives.
 std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripRequest& request,
                                      int64_t max_expansions,
