@@ -277,6 +277,20 @@ TEST(PlanFileErrors, TreeOfWrongType) {
   EXPECT_THAT(msg, HasSubstr("tree: expected a string"));
 }
 
+TEST(PlanFileErrors, TreeNamesArePlain) {
+  // The writer puts the name in the file as it is, so a name that would need
+  // escaping could not round-trip (found by fuzz_plan); it is refused.
+  for (const char* name : {R"("tree":"rm\\st")", R"("tree":"a\"b")", R"("tree":"two words")"}) {
+    const std::string msg = parse_error(base_with(R"("tree":"tbt")", name));
+    EXPECT_THAT(msg, StartsWith("p.json:1:")) << name;
+    EXPECT_THAT(msg, HasSubstr("tree: a name of at most 64 letters, digits and . _ + -")) << name;
+  }
+  const std::string long_name = "\"tree\":\"" + std::string(65, 'x') + "\"";
+  EXPECT_THAT(parse_error(base_with(R"("tree":"tbt")", long_name)), HasSubstr("tree: a name"));
+  EXPECT_NO_THROW(
+      termes::parse_plan(base_with(R"("tree":"tbt")", R"("tree":"rmst-reconfig")"), "p.json"));
+}
+
 TEST(PlanFileErrors, HeightOfWrongTypeNamesTheElement) {
   const std::string msg = parse_error(base_with("[[1,2]]", "[[1,\"2\"]]"));
   EXPECT_THAT(msg, StartsWith("p.json:2:"));

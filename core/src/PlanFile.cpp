@@ -1,5 +1,7 @@
 #include "termes/core/PlanFile.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -45,7 +47,7 @@ void emit_plan(const Plan& plan, std::ostream& sink) {
   out += R"({"format":")";
   out += kPlanFormat;
   out += R"(","tree":")";
-  out += plan.tree;  // tree names are plain identifiers
+  out += plan.tree;  // plain names (parse_plan refuses others), no escaping needed
   out += "\",\n\"input\":{\"rows\":";
   append_int(out, plan.input.rows());
   out += ",\"cols\":";
@@ -163,6 +165,13 @@ Plan parse_plan(std::string_view text, const std::string& source) {
         json.fail(fmt::format("unsupported format \"{}\", expected \"{}\"", *format, kPlanFormat));
     } else if (key == "tree") {
       plan.tree = json.read_string();
+      const bool plain = std::all_of(plan.tree.begin(), plan.tree.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' ||
+               ch == '+' || ch == '-';
+      });
+      if (static_cast<int64_t>(plan.tree.size()) > limits::kMaxTreeName || !plain)
+        json.fail(
+            fmt::format("a name of at most {} letters, digits and . _ + -", limits::kMaxTreeName));
     } else if (key == "input") {
       have_input = true;
       json.begin_object();

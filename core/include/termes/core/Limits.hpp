@@ -20,6 +20,9 @@ inline constexpr int64_t kMaxPlanBytes = int64_t{2} << 30;
 inline constexpr int64_t kMaxPlanActions = int64_t{100} << 20;
 /// Longest explicit route an action may carry, in cells.
 inline constexpr int64_t kMaxRouteLength = int64_t{1} << 20;
+/// Longest tree name in a plan file; names are letters, digits and . _ + -
+/// so that they need no escaping wherever they are written.
+inline constexpr int64_t kMaxTreeName = 64;
 /// Largest multi-robot schedule file, in bytes.
 inline constexpr int64_t kMaxScheduleBytes = int64_t{2} << 30;
 /// Most events a schedule may hold (each is one robot's action in one tick).
