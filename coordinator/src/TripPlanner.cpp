@@ -10,7 +10,7 @@ namespace termes::coordinator {
 namespace {
 
 constexpr int32_t kOff = -1;  // the robot is in the reservoir
-enum class Step : int8_t { Start, Wait, Enter, Move, Act, Exit };
+enum class Step : int8_t { Start, Enter, Move, Act, Exit };
 
 int32_t boundary_distance(const Grid& g, int32_t cell) {
   const int32_t r = g.row(cell), c = g.col(cell);
@@ -176,8 +176,6 @@ class Search {
       if (g_.is_boundary(c)) entries_.push_back(c);
   }
 
-  int64_t min_in() const { return min_in_; }
-
   std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions,
                                  int64_t end_before = std::numeric_limits<int64_t>::max()) {
     nodes_.clear();
@@ -342,7 +340,6 @@ class Search {
       e.tick = n.time - 1;  // every action takes the tick before its arrival
       e.robot = req_.robot;
       switch (n.step) {
-        case Step::Wait:
         case Step::Start: continue;
         case Step::Enter:
           e.action = RobotAction::Enter;
