@@ -9,6 +9,15 @@ target_link_libraries(termes_dashboard_tests PRIVATE termes::dashboard GTest::gt
 target_include_directories(termes_dashboard_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(termes_dashboard_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
+# gcc 12 at -O3 warns that the std::string inside a temporary
+# DashboardOptions built from designated initializers may be used
+# uninitialized when it is destroyed; it is initialized (a default member
+# initializer), and -O2, clang and the sanitizers see nothing. Silenced for
+# these two test programs only, so that Release builds with TERMES_WERROR pass.
+set(termes_gcc12_o3_false_positive
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
+target_compile_options(termes_dashboard_tests PRIVATE ${termes_gcc12_o3_false_positive})
+
 # The page in a real headless Chromium, with the replay tests' driver; skips
 # itself (GTEST_SKIP) when no chromium is installed.
 add_executable(termes_dashboard_browser_tests test_dashboard_browser.cpp
@@ -17,6 +26,7 @@ target_link_libraries(termes_dashboard_browser_tests PRIVATE termes::dashboard
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main termes_warnings)
 target_include_directories(termes_dashboard_browser_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/tests/render)
+target_compile_options(termes_dashboard_browser_tests PRIVATE ${termes_gcc12_o3_false_positive})
 gtest_discover_tests(termes_dashboard_browser_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS browser TIMEOUT 180)
 
