@@ -163,10 +163,10 @@ class Search {
     // Nobody else touches the target from action_from_ on, so the height the
     // robot must stand at is known now: level with it to add, one below to
     // remove.
-    target_height_ = table.height(req.cell, action_from_);
-    stand_height_ = req.evacuate() ? 0 : req.op == Op::Add ? target_height_ : target_height_ - 1;
+    const int32_t target_height = table.height(req.cell, action_from_);
+    stand_height_ = req.evacuate() ? 0 : req.op == Op::Add ? target_height : target_height - 1;
     target_free_ = table.occupant(req.cell, action_from_) == kNobody &&
-                   (req.op == Op::Add || target_height_ >= 1);
+                   (req.op == Op::Add || target_height >= 1);
     outside_ok_ = g_.is_boundary(req.cell) && stand_height_ == 0;
     // Climbing to the standing height takes a move per block past the first.
     const int32_t climb = std::max(best_nb_, stand_height_ - 1);
@@ -371,7 +371,6 @@ class Search {
   bool target_free_ = true;
   int32_t best_nb_ = 0;
   int64_t min_in_ = 0;
-  int32_t target_height_ = 0;
   int32_t stand_height_ = 0;
   int64_t out_after_ = 0;
   int64_t action_from_ = 0;
