@@ -182,6 +182,7 @@ class Search {
     seen_.clear();
     open_ = {};
     t0_ = start;
+    end_before_ = end_before;
     scratch_.begin(g_.cells());
     if (req_.evacuate()) {
       // The robot stands on its cell now; it has that cell until someone
@@ -269,13 +270,16 @@ class Search {
       const Node& p = nodes_[n.parent];
       n.on_grid = p.on_grid + (p.cell != kOff ? static_cast<int32_t>(n.time - p.time) : 0);
     }
+    // A trip through this state ends at f or later: if that cannot beat the
+    // bound, the state need not be kept at all.
+    const int64_t f = (n.time - t0_) + heuristic(n.cell, height_of(n), n.acted, n.time);
+    if (f + t0_ >= end_before_) return;
     auto [b, fresh] = seen_.find_or_insert(key(n));
     if (!fresh && (b->closed || std::pair(b->time, b->on_grid) <= std::pair(n.time, n.on_grid)))
       return;
     b->time = n.time;
     b->on_grid = n.on_grid;
     nodes_.push_back(n);
-    const int64_t f = (n.time - t0_) + heuristic(n.cell, height_of(n), n.acted, n.time);
     open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
   }
   // The earliest tick >= `tick` at which the robot, standing at
@@ -374,6 +378,7 @@ class Search {
   int32_t stand_height_ = 0;
   int64_t out_after_ = 0;
   int64_t action_from_ = 0;
+  int64_t end_before_ = std::numeric_limits<int64_t>::max();
   int64_t t0_ = 0;
   std::vector<Node> nodes_;
   std::vector<int32_t> entries_;
