@@ -378,13 +378,13 @@ int run_sim(SimArgs args, bool tree_given) {
       out,
       fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
                   "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
-                  "reassignments={} resumptions={} quiet_waits={} coordinator_ms_per_tick={:.4f} "
-                  "planning_tick_ms_median={:.4f} checked={}",
+                  "reassignments={} resumptions={} quiet_waits={} convoys={} "
+                  "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
                   res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
                   res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
                   ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
                   res.critical_path_ticks, res.stats.reassignments, res.resumptions,
-                  res.stats.quiet_waits, res.mean_tick_seconds * 1e3,
+                  res.stats.quiet_waits, res.stats.convoys, res.mean_tick_seconds * 1e3,
                   res.median_planning_tick_seconds * 1e3, checked),
       args.json);
   return 0;
@@ -521,6 +521,10 @@ int main(int argc, char** argv) {
   simc->add_option("--task-size", sim_args.options.tasks.max_trips_per_task,
                    "Most trips per task (coarser tasks: cheaper allocation, less parallel work)")
       ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  simc->add_option("--convoy-leaders", sim_args.options.coordinator.convoy_leaders,
+                   "Robots on the grid a waiting trip may ask to wait for it (convoys); 0 = none")
+      ->check(CLI::Range(0, 64))
       ->capture_default_str();
   simc->add_option("-o,--output", sim_args.output,
                    "Write the termes-schedule/1 JSON here ('-' = stdout)");

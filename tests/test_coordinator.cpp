@@ -351,3 +351,91 @@ TEST(Coordinator, EveryTinyInstanceAndEveryArrivalOrder) {
 
 }  // namespace
 }  // namespace termes
+
+namespace termes {
+namespace {
+
+TEST(Reservations, AGhostIsAnsweredAsIfReleased) {
+  // Random promises on small worlds; then, for each robot and a time, the
+  // table with that robot ghosted answers every question exactly as a copy
+  // that has really released it.
+  int64_t compared = 0, differs = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    const HeightMap start = random_structure(5, 5, 3, 0.3, seed);
+    const Grid g{5, 5};
+    coordinator::Reservations table(g, start);
+    SplitMix64 rng(seed);
+    for (int32_t robot = 0; robot < 8; ++robot) {
+      const auto cell = static_cast<int32_t>(rng.next() % 25);
+      const int32_t h = table.height(cell, table.last_use(cell) + 1);
+      const Op op = h > 0 && rng.next() % 2 ? Op::Remove : Op::Add;
+      const coordinator::TripRequest q{robot, op, cell, static_cast<int64_t>(rng.next() % 8)};
+      if (auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30))
+        coordinator::reserve_trip(table, robot, *trip, q.earliest);
+    }
+    const int64_t horizon = table.quiet_from() + 2;
+    std::vector<std::pair<int64_t, int64_t>> a, b;
+    for (int32_t robot = 0; robot < 8; ++robot) {
+      const auto from = static_cast<int64_t>(rng.next() % static_cast<uint64_t>(horizon));
+      coordinator::Reservations released = table;
+      released.release(robot, from);
+      table.ghost(robot, from);
+      for (int32_t c = 0; c < g.cells(); ++c) {
+        EXPECT_EQ(table.last_use(c), released.last_use(c)) << "seed " << seed << " cell " << c;
+        for (int64_t t = 0; t <= horizon; ++t) {
+          EXPECT_EQ(table.occupant(c, t), released.occupant(c, t));
+          for (int32_t asking : {robot, (robot + 1) % 8}) {
+            table.free_times(c, t, asking, a);
+            released.free_times(c, t, asking, b);
+            EXPECT_EQ(a, b) << "seed " << seed << " cell " << c << " time " << t;
+          }
+          ++compared;
+        }
+      }
+      table.unghost();
+      for (int32_t c = 0; c < g.cells(); ++c)
+        for (int64_t t = from; t <= horizon; ++t)
+          differs += table.occupant(c, t) != released.occupant(c, t);
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(differs, 20);  // the released robots really had promises to drop
+}
+
+TEST(Coordinator, ConvoysShareTheEiffelTowersOneLaneRamp) {
+  // On the Eiffel Tower the spire is fed over one lane of ramp. With
+  // convoys (the default), robots out on the grid wait where they acted for
+  // a robot behind them, and the team is faster than without; every
+  // schedule stays legal.
+  const Plan plan =
+      planner::make_plan(read_structure(std::string(TERMES_DATA_DIR) + "/eiffel.txt"));
+  for (int32_t robots : {2, 3, 8}) {
+    sim::SimOptions with{.robots = robots};
+    sim::SimOptions without = with;
+    without.coordinator.convoy_leaders = 0;
+    const auto a = run_checked(plan, with, "convoys, K=" + std::to_string(robots));
+    const auto b = run_checked(plan, without, "no convoys, K=" + std::to_string(robots));
+    EXPECT_GT(a.stats.convoys, 0) << robots;
+    EXPECT_EQ(b.stats.convoys, 0) << robots;
+    EXPECT_LT(a.schedule.makespan, b.schedule.makespan) << robots;
+  }
+}
+
+TEST(Coordinator, ARestartMidConvoyStrandsNobody) {
+  // Restarts every 37 ticks through a build full of convoys: each drops
+  // every promise, including a leader's wait and its way back, and takes
+  // every robot off the grid from where it stands. The build completes,
+  // legal, with every block placed once.
+  const Plan plan =
+      planner::make_plan(read_structure(std::string(TERMES_DATA_DIR) + "/eiffel.txt"));
+  sim::SimOptions opts{.robots = 8};
+  const auto base = sim::simulate(plan, opts);
+  ASSERT_GT(base.stats.convoys, 0);
+  for (int64_t t = 11; t < base.schedule.makespan; t += 37)
+    opts.changes.push_back({t, Kind::Restart});
+  const auto r = run_checked(plan, opts, "eiffel restarts");
+  EXPECT_EQ(r.resumptions, static_cast<int64_t>(opts.changes.size()));
+}
+
+}  // namespace
+}  // namespace termes

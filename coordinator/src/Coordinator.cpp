@@ -1,6 +1,7 @@
 #include "termes/coordinator/Coordinator.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace termes::coordinator {
@@ -72,6 +73,7 @@ void Coordinator::evacuate_parked() {
     stats_.evacuations++;
     r.parked_on = kNobody;
     r.events.assign(planned->events.begin(), planned->events.end());
+    r.act_tick = -1;  // no block action: never a convoy's leader
     r.free_from = planned->end;
   }
 }
@@ -95,23 +97,140 @@ bool Coordinator::finished() const {
 
 void Coordinator::push_ready(int32_t task) { ready_.emplace(graph_.tasks[task].priority, -task); }
 
+TripRequest Coordinator::request(int32_t robot, int32_t task) const {
+  const planner::Trip& trip = graph_.trips[graph_.tasks[task].first_trip + tasks_[task].next_trip];
+  return TripRequest{robot, trip.op, trip.cell, now_};
+}
+
 PlannedTrip Coordinator::plan_for(int32_t robot, int32_t task) const {
-  const planner::Task& t = graph_.tasks[task];
-  const planner::Trip& trip = graph_.trips[t.first_trip + tasks_[task].next_trip];
-  auto planned =
-      plan_trip(table_, TripRequest{robot, trip.op, trip.cell, now_}, options_.max_expansions);
+  auto planned = plan_trip(table_, request(robot, task), options_.max_expansions);
   if (!planned)
     throw std::logic_error("coordinator: no legal trip even on the quiet grid; is the plan legal?");
   return *planned;
 }
 
+namespace {
+// True if no block action is promised on a cell of `back`, a way back from
+// `hold` on, between `hold` and the time the robot steps on it.
+bool way_stays(const Reservations& table, const PlannedTrip& back, int64_t hold) {
+  for (const ScheduleEvent& e : back.events)
+    if (e.action == RobotAction::Move && table.changes_between(e.cell, hold, e.tick + 1))
+      return false;
+  return true;
+}
+}  // namespace
+
+bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
+  // Only a trip that waits for others can gain.
+  if (trip.end - now_ - static_cast<int64_t>(trip.events.size()) < options_.convoy_min_wait)
+    return false;
+  // Leaders: robots out on a trip whose way back crosses a cell of this
+  // trip (the later trip was planned around them, so those are the ones in
+  // its way), latest back first.
+  std::vector<char>& on_trip = scratch_cells_;
+  on_trip.assign(static_cast<size_t>(table_.grid().cells()), 0);
+  for (const ScheduleEvent& e : trip.events)
+    if (e.action == RobotAction::Enter || e.action == RobotAction::Move) on_trip[e.cell] = 1;
+  std::vector<int32_t> leaders;
+  for (int32_t k = 0; k < robots_ever(); ++k) {
+    const Robot& r = robots_[k];
+    if (k == robot || !r.active || r.parked_on != kNobody || r.free_from <= now_ ||
+        r.act_tick < 0 || r.events.empty())
+      continue;
+    const int64_t hold = std::max(now_, r.act_tick + 1);
+    if (std::any_of(r.events.begin(), r.events.end(), [&](const ScheduleEvent& e) {
+          return e.tick > hold && e.action == RobotAction::Move && on_trip[e.cell];
+        }))
+      leaders.push_back(k);
+  }
+  std::sort(leaders.begin(), leaders.end(),
+            [&](int32_t a, int32_t b) { return robots_[a].free_from > robots_[b].free_from; });
+  if (static_cast<int32_t>(leaders.size()) > options_.convoy_leaders)
+    leaders.resize(static_cast<size_t>(options_.convoy_leaders));
+  const TripRequest req = request(robot, task);
+  for (int32_t leader : leaders) {
+    if (convoy_tries_left_ <= 0) break;
+    --convoy_tries_left_;
+    Robot& l = robots_[leader];
+    // The leader holds where it is once it has acted, instead of walking
+    // back at once: its events from `hold` on are its way back.
+    const int64_t hold = std::max(now_, l.act_tick + 1);
+    int32_t cell = kNobody;  // trips with an action start in the reservoir
+    for (const ScheduleEvent& e : l.events_all) {
+      if (e.tick >= hold) break;
+      if (e.action == RobotAction::Enter || e.action == RobotAction::Move) cell = e.cell;
+      if (e.action == RobotAction::Exit) cell = kNobody;
+    }
+    if (cell == kNobody) continue;  // acted from outside, or already back
+    // It is on `cell` at time `hold` in any case; later is open. With its
+    // way back gone altogether, does the trip gain? If not, holding the
+    // leader anywhere cannot help either.
+    table_.ghost(leader, hold + 1);
+    const auto free_run = plan_trip(table_, req, options_.convoy_max_expansions, trip.end);
+    table_.unghost();
+    if (!free_run) continue;
+    Reservations released = table_;
+    released.release(leader, hold + 1);
+    // Where the new trip leaves the leader room: its cell, or a neighbour
+    // it can step to (the way back is planned from its cell in any case).
+    int32_t room[5];
+    int rooms = 0;
+    room[rooms++] = cell;
+    int32_t nb[4];
+    for (int i = 0, k = table_.grid().neighbours(cell, nb); i < k; ++i) room[rooms++] = nb[i];
+    std::optional<PlannedTrip> mine, back;
+    Reservations joint = released;
+    auto uses = [](const PlannedTrip& t, int32_t c) {
+      return std::any_of(t.events.begin(), t.events.end(), [&](const ScheduleEvent& e) {
+        return e.action != RobotAction::Exit && e.cell == c;
+      });
+    };
+    for (int i = 0; i < rooms && !back; ++i) {
+      if (i > 0) joint = released;
+      joint.park(leader, room[i]);
+      // A trip that never comes to the leader's room stays the best one.
+      mine = uses(*free_run, room[i])
+                 ? plan_trip(joint, req, options_.convoy_max_expansions, trip.end)
+                 : free_run;
+      if (!mine) continue;
+      reserve_trip(joint, robot, *mine, now_);
+      joint.unpark(room[i]);
+      back = plan_trip(joint, TripRequest{leader, Op::Add, cell, hold, cell},
+                       options_.convoy_max_expansions, l.free_from + (trip.end - mine->end));
+      // No block may change under the leader's way back between the hold
+      // and its passing: then, whenever a coordinator restarts (and drops
+      // the promised blocks), the rest of that way is still there.
+      if (back && !way_stays(joint, *back, hold)) back.reset();
+    }
+    if (!back) continue;
+    reserve_trip(joint, leader, *back, hold, cell);
+    table_ = std::move(joint);
+    while (!l.events.empty() && l.events.back().tick >= hold) l.events.pop_back();
+    while (!l.events_all.empty() && l.events_all.back().tick >= hold) l.events_all.pop_back();
+    l.events.insert(l.events.end(), back->events.begin(), back->events.end());
+    l.events_all.insert(l.events_all.end(), back->events.begin(), back->events.end());
+    l.free_from = back->end;
+    stats_.convoys++;
+    stats_.expansions += mine->expansions + back->expansions;
+    trip = std::move(*mine);
+    return true;
+  }
+  return false;
+}
+
 void Coordinator::commit(int32_t robot, int32_t task, const PlannedTrip& planned) {
+  reserve_trip(table_, robot, planned, now_);
+  record(robot, task, planned);
+}
+
+void Coordinator::record(int32_t robot, int32_t task, const PlannedTrip& planned) {
   Robot& r = robots_[robot];
   r.task = task;
-  reserve_trip(table_, robot, planned, now_);
   stats_.trips++;
   if (planned.waited_for_quiet) stats_.quiet_waits++;
   r.events.assign(planned.events.begin(), planned.events.end());
+  r.events_all = planned.events;
+  r.act_tick = planned.action_tick;
   r.free_from = planned.end;
   ++trips_planned_;
   TaskState& ts = tasks_[task];
@@ -149,22 +268,26 @@ void Coordinator::assign(int32_t robot) {
   stats_.expansions += best_trip.expansions;
   for (size_t i = 1; i < candidates.size(); ++i) {
     // Only a trip that ends sooner matters, so the search stops once none can.
-    const planner::Trip& t =
-        graph_.trips[graph_.tasks[candidates[i]].first_trip + tasks_[candidates[i]].next_trip];
-    auto trip = plan_trip(table_, TripRequest{robot, t.op, t.cell, now_}, options_.max_expansions,
-                          best_trip.end);
+    auto trip =
+        plan_trip(table_, request(robot, candidates[i]), options_.max_expansions, best_trip.end);
     if (trip) {
       stats_.expansions += trip->expansions;
       best = i;
       best_trip = std::move(*trip);
     }
   }
+  const int32_t task = candidates[best];
   for (size_t i = 0; i < candidates.size(); ++i)
     if (i != best) push_ready(candidates[i]);
-  commit(robot, candidates[best], best_trip);
+  if (options_.convoy_leaders > 0 && try_convoy(robot, task, best_trip)) {
+    record(robot, task, best_trip);  // try_convoy has reserved it
+    return;
+  }
+  commit(robot, task, best_trip);
 }
 
 std::vector<ScheduleEvent> Coordinator::step() {
+  convoy_tries_left_ = options_.convoy_tries_per_tick;
   evacuate_parked();
   // No new work while someone is still stuck on the grid: the fallback of
   // every trip, the quiet grid, needs everyone else off it.

@@ -28,7 +28,24 @@ int32_t Reservations::occupant(int32_t cell, int64_t time) const {
   const auto& s = stays_[cell];
   auto it = std::lower_bound(s.begin(), s.end(), time,
                              [](const Stay& a, int64_t t) { return a.time < t; });
-  return it != s.end() && it->time == time ? it->robot : kNobody;
+  return it != s.end() && it->time == time && !ghosted(*it) ? it->robot : kNobody;
+}
+
+int64_t Reservations::last_use_without_ghost(int32_t cell) const {
+  const auto& s = stays_[cell];
+  auto it = s.rbegin();
+  while (it != s.rend() && ghosted(*it)) ++it;
+  // The past that forget_before dropped no longer matters: plans start now.
+  return std::max(it == s.rend() ? int64_t{-1} : it->time,
+                  changes_[cell].empty() ? int64_t{-1} : changes_[cell].back().tick);
+}
+
+bool Reservations::changes_between(int32_t cell, int64_t from, int64_t to) const {
+  for (auto it = changes_[cell].rbegin(); it != changes_[cell].rend(); ++it) {
+    if (it->tick < from) break;
+    if (it->tick < to) return true;
+  }
+  return false;
 }
 
 bool Reservations::acted_around(int32_t cell, int64_t time) const {
@@ -56,7 +73,7 @@ void Reservations::free_times(int32_t cell, int64_t from, int32_t robot,
     next_free = std::max(next_free, b + 1);
   };
   while (si != s.end() || ci != ch.end()) {
-    if (si != s.end() && si->robot == robot) {
+    if (si != s.end() && (si->robot == robot || ghosted(*si))) {
       ++si;
       continue;
     }
@@ -72,6 +89,7 @@ void Reservations::free_times(int32_t cell, int64_t from, int32_t robot,
 }
 
 void Reservations::reserve_position(int32_t robot, int32_t cell, int64_t time) {
+  if (ghost_ != kNobody) throw std::logic_error("reservation: a promise while a robot is ghosted");
   auto& s = stays_[cell];
   auto it = std::lower_bound(s.begin(), s.end(), time,
                              [](const Stay& a, int64_t t) { return a.time < t; });
@@ -82,11 +100,25 @@ void Reservations::reserve_position(int32_t robot, int32_t cell, int64_t time) {
 }
 
 void Reservations::reserve_action(int32_t cell, int64_t tick, int32_t delta) {
+  if (ghost_ != kNobody) throw std::logic_error("reservation: a promise while a robot is ghosted");
   if (tick <= last_use_[cell])
     throw std::logic_error("reservation: a block action before a promised use of its cell");
   const int32_t before = height(cell, tick + 1);
   changes_[cell].push_back(Change{tick, before + delta});
   last_use_[cell] = tick;
+}
+
+void Reservations::release(int32_t robot, int64_t time) {
+  if (ghost_ != kNobody) throw std::logic_error("reservation: release() while a robot is ghosted");
+  for (int32_t c = 0; c < grid_.cells(); ++c) {
+    auto& s = stays_[c];
+    const auto end = std::remove_if(
+        s.begin(), s.end(), [&](const Stay& a) { return a.robot == robot && a.time >= time; });
+    if (end == s.end()) continue;
+    s.erase(end, s.end());
+    last_use_[c] = std::max(s.empty() ? int64_t{-1} : s.back().time,
+                            changes_[c].empty() ? int64_t{-1} : changes_[c].back().tick);
+  }
 }
 
 void Reservations::extend_quiet_from(int64_t time) { quiet_from_ = std::max(quiet_from_, time); }

@@ -19,6 +19,16 @@ struct CoordinatorOptions {
   /// Ready tasks, most urgent first, that a free robot tries before it
   /// takes the one whose trip ends first.
   int32_t candidates = 4;
+  /// Robots out on a trip, latest back first, that a new trip may ask to
+  /// wait where they acted, in a convoy (see Coordinator); 0 = never.
+  int32_t convoy_leaders = 2;
+  /// Ticks a trip must wait for others before a convoy is tried for it.
+  int64_t convoy_min_wait = 4;
+  /// Leaders tried in one tick, over all its trips: bounds the cost of a
+  /// tick in which many robots set out.
+  int32_t convoy_tries_per_tick = 2;
+  /// Search effort for each what-if trip of a convoy.
+  int64_t convoy_max_expansions = 10000;
 };
 
 /// Counters the coordinator keeps while it runs.
@@ -28,6 +38,7 @@ struct CoordinatorStats {
   int64_t expansions = 0;
   int64_t reassignments = 0;  ///< unfinished tasks returned to the ready set by a departure
   int64_t evacuations = 0;    ///< robots found on the grid and taken off it
+  int64_t convoys = 0;        ///< trips for which a robot out on the grid waited (convoys)
 
   CoordinatorStats& operator+=(const CoordinatorStats& o) {
     trips += o.trips;
@@ -36,6 +47,7 @@ struct CoordinatorStats {
     reassignments += o.reassignments;
     idle_ticks += o.idle_ticks;
     evacuations += o.evacuations;
+    convoys += o.convoys;
     return *this;
   }
   int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
@@ -62,6 +74,20 @@ struct CoordinatorStats {
 /// trip has been planned and no successor has, the cells of its plan route
 /// hold exactly their heights at that step of the sequential plan
 /// (TaskGraph), so the plan's own walk is legal then.
+///
+/// Convoys: trips planned one at a time, each back as early as it can be,
+/// make a one-lane ramp serial, since a robot that follows another up must
+/// come down first and cannot pass it. So a new trip may revise the one
+/// part of a promise that nothing has been built on: the way back of a
+/// robot out on the grid. That robot (the leader) then holds its cell from
+/// its action on, the new trip is planned around it, and the leader's way
+/// back is planned again, around everything. The coordinator keeps this if
+/// the new trip gains more time than the leader loses, and if the leader's
+/// way back does not walk on the new trip's block (so that a restart before
+/// the block is placed can still take the leader off). Only the leader's
+/// own future positions change: every other promise was planned around the
+/// old way back, which held more, and the new way back is planned around
+/// them all, so every promise is still conflict-free.
 class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
@@ -101,6 +127,8 @@ class Coordinator {
     int32_t parked_on = kNobody;       ///< the cell it was found on, until its way out is planned
     int64_t free_from = 0;             ///< time it is back in the reservoir
     std::deque<ScheduleEvent> events;  ///< of its current trip, still to come
+    std::vector<ScheduleEvent> events_all;  ///< of its current trip, from its start
+    int64_t act_tick = -1;                  ///< of the current trip; -1: none
   };
   struct TaskState {
     int32_t next_trip = 0;  ///< trips of the task already planned
@@ -108,8 +136,15 @@ class Coordinator {
   };
   void assign(int32_t robot);
   void evacuate_parked();
+  TripRequest request(int32_t robot, int32_t task) const;
   PlannedTrip plan_for(int32_t robot, int32_t task) const;
+  /// Tries `robot`'s trip for `task` behind a leader (see the class
+  /// comment). On success `trip` is the new trip, already in the table
+  /// with the leader's new way back, and it returns true.
+  bool try_convoy(int32_t robot, int32_t task, PlannedTrip& trip);
   void commit(int32_t robot, int32_t task, const PlannedTrip& trip);
+  /// commit() without the reservation: the table already holds the trip.
+  void record(int32_t robot, int32_t task, const PlannedTrip& trip);
   void push_ready(int32_t task);
 
   const planner::TaskGraph& graph_;
@@ -123,6 +158,8 @@ class Coordinator {
   int64_t trips_planned_ = 0;
   std::vector<int64_t> action_tick_;
   CoordinatorStats stats_;
+  std::vector<char> scratch_cells_;  // try_convoy's cells of a trip
+  int32_t convoy_tries_left_ = 0;    // in this tick
 };
 
 }  // namespace termes::coordinator

@@ -34,8 +34,12 @@ class Reservations {
   /// last span ends at the largest int64_t.
   void free_times(int32_t cell, int64_t from, int32_t robot,
                   std::vector<std::pair<int64_t, int64_t>>& out) const;
+  /// True if a block action on `cell` is promised for a tick in [from, to).
+  bool changes_between(int32_t cell, int64_t from, int64_t to) const;
   /// Latest time at which a promised walk or action depends on `cell`'s height.
-  int64_t last_use(int32_t cell) const { return last_use_[cell]; }
+  int64_t last_use(int32_t cell) const {
+    return ghost_ == kNobody ? last_use_[cell] : last_use_without_ghost(cell);
+  }
   /// From this time on, every promised trip is over: the grid is empty and
   /// the heights no longer change.
   int64_t quiet_from() const { return quiet_from_; }
@@ -47,6 +51,13 @@ class Reservations {
   /// Promises a block action on `cell` at tick `tick`; requires tick > last_use(cell).
   void reserve_action(int32_t cell, int64_t tick, int32_t delta);
   void extend_quiet_from(int64_t time);
+  /// Drops `robot`'s positions from `time` on, to plan them again; last_use
+  /// then counts only what is left.
+  void release(int32_t robot, int64_t time);
+  /// Answers every query as if release(robot, time) had been called, until
+  /// unghost(): a what-if without a copy of the table. One robot at a time.
+  void ghost(int32_t robot, int64_t time) { ghost_ = robot, ghost_from_ = time; }
+  void unghost() { ghost_ = kNobody; }
   /// Drops what lies before `time`; queries about earlier times are then invalid.
   void forget_before(int64_t time);
 
@@ -59,7 +70,11 @@ class Reservations {
     int64_t tick;
     int32_t height_after;
   };
+  bool ghosted(const Stay& s) const { return s.robot == ghost_ && s.time >= ghost_from_; }
+  int64_t last_use_without_ghost(int32_t cell) const;
   Grid grid_;
+  int32_t ghost_ = kNobody;
+  int64_t ghost_from_ = 0;
   std::vector<int32_t> base_;                 // heights before every change still listed
   std::vector<std::vector<Stay>> stays_;      // per cell, sorted by time
   std::vector<std::vector<Change>> changes_;  // per cell, sorted by tick
