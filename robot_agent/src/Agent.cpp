@@ -1,13 +1,13 @@
 #include "termes/robot_agent/Agent.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <exception>
 #include <map>
 #include <mutex>
 #include <optional>
-#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -148,7 +148,10 @@ class AgentNode {
   }
 
   void take_assignments() {
-    for (auto& m : assignments_.take()) raw_.push_back(std::move(m));
+    // Only this agent's robots' samples are kept: the topic carries every
+    // robot's, and they must not crowd out ours while they wait below.
+    for (auto& m : assignments_.take())
+      if (robot(m.robot_id())) raw_.push_back(std::move(m));
     if (raw_.empty()) return;
     std::optional<Grid> g;
     {
@@ -156,14 +159,22 @@ class AgentNode {
       if (world_.latest) g = grid_of(world_.latest->heights);
     }
     if (!g) {
-      // No world yet, so no grid to decode cells with; keep the newest
-      // assignment per robot until there is one.
-      if (raw_.size() > static_cast<size_t>(4 * options_.count)) raw_.erase(raw_.begin());
+      // No world yet, so no grid to decode cells with: hold each robot's
+      // newest assignment (the only one it would act on) until there is one.
+      // A restarted agent often matches the coordinator's writer before the
+      // world's, and the coordinator sends the assignment it rejoins with
+      // once (again only after seconds without an answer).
+      std::map<int32_t, wire::Assignment_> newest;
+      for (auto& m : raw_) {
+        auto [it, fresh] = newest.try_emplace(m.robot_id(), m);
+        if (!fresh && m.sequence_number() >= it->second.sequence_number()) it->second = m;
+      }
+      raw_.clear();
+      for (auto& [id, m] : newest) raw_.push_back(std::move(m));
       return;
     }
     for (const auto& m : std::exchange(raw_, {})) {
       Robot* r = robot(m.robot_id());
-      if (!r) continue;  // another agent's robot
       const auto a = dds::from_wire(m, *g);
       if (!a) {
         refused(a.error());
@@ -405,7 +416,7 @@ class AgentNode {
   dds::Reader<wire::WorldState_> worlds_;
   SharedWorld world_;
   std::vector<std::unique_ptr<Robot>> robots_;
-  std::vector<wire::Assignment_> raw_;
+  std::vector<wire::Assignment_> raw_;  ///< this agent's robots' samples, not yet decoded
   std::atomic<bool> stop_{false};
   uint64_t refused_ = 0;
   std::atomic<uint64_t> executed_{0};       // actions the drivers carried out
