@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -143,6 +144,7 @@ class WorldNode {
           }
       while (settle_one()) changed = true;
       if (changed) publish();
+      report_long_wait();
     }
     const bool reached = model_.heights() == target_;
     fmt::print(
@@ -279,6 +281,47 @@ class WorldNode {
     }
   }
 
+  /// How long a pending tick may wait before report_long_wait() says what
+  /// for: ten times the median of the recent ticks (robots' speeds differ
+  /// by deployment: --time-scale), or a minute before there are enough; and
+  /// never less than the silence after which a robot counts as lost, the
+  /// wait a robot dying mid-tick causes.
+  Clock::duration long_wait() const {
+    if (recent_ticks_.size() < 8) return 60s;
+    std::vector<Clock::duration> d(recent_ticks_.begin(), recent_ticks_.end());
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return std::max<Clock::duration>(options_.silence, 10 * d[d.size() / 2]);
+  }
+
+  /// Once a second, while the earliest pending tick has waited unusually
+  /// long: which assignments it lacks, and which robots have not answered
+  /// (with what their state says), so a stuck build names its cause.
+  void report_long_wait() {
+    if (pending_.empty()) return;
+    const PendingTick& p = pending_.begin()->second;
+    const auto now = Clock::now();
+    const auto usual = long_wait();
+    if (now - p.first_seen < usual || now - last_wait_report_ < 1s) return;
+    last_wait_report_ = now;
+    std::string waits;
+    if (static_cast<int32_t>(p.assigned.size()) < p.expected && !p.orphaned)
+      waits +=
+          fmt::format("; {} of its {} assignments", p.expected - p.assigned.size(), p.expected);
+    for (const auto& [robot, a] : p.assigned) {
+      if (results_seen_.count({robot, a.sequence})) continue;
+      const auto* e = roster_.find(robot);
+      waits += fmt::format("; robot {}'s result for assignment {} ({}", robot, a.sequence,
+                           !e         ? "never heard from"
+                           : e->alive ? "alive"
+                                      : "lost");
+      if (e) waits += fmt::format(", its state says it last executed {}", e->status.sequence);
+      waits += ")";
+    }
+    fmt::print(stderr, "termes world: tick {} has waited {:.1f} s (over {:.1f} s is unusual){}\n",
+               p.tick, std::chrono::duration<double>(now - p.first_seen).count(),
+               std::chrono::duration<double>(usual).count(), waits.empty() ? "; nothing" : waits);
+  }
+
   /// Settles the earliest pending tick if everything it waits for is in.
   bool settle_one() {
     if (pending_.empty()) return false;
@@ -346,6 +389,8 @@ class WorldNode {
         it = results_seen_.erase(it);
     }
     for (int32_t robot : gone) drop(robot);
+    recent_ticks_.push_back(now - p.first_seen);
+    if (recent_ticks_.size() > 32) recent_ticks_.pop_front();
     pending_.erase(pending_.begin());
     tick_ = t + 1;
     return true;
@@ -450,8 +495,10 @@ class WorldNode {
   std::string journal_path_;
   std::string unsaved_;
   uint64_t journal_bytes_ = 0;
-  uint64_t failed_ = 0;       // actions the robots reported failed
-  uint64_t redelivered_ = 0;  // assignments and results ignored as already settled
+  uint64_t failed_ = 0;                       // actions the robots reported failed
+  uint64_t redelivered_ = 0;                  // assignments and results ignored as already settled
+  std::deque<Clock::duration> recent_ticks_;  // how long the last ticks waited to settle
+  Clock::time_point last_wait_report_{};
 };
 
 }  // namespace
