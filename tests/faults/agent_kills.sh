@@ -1,9 +1,10 @@
 #!/bin/bash
 # Fault 3: SIGKILL of a random agent process every few seconds during a
 # build, over loopback. Six agents of one robot each; after each kill, once
-# the coordinator has declared the robot lost, the agent is started again
-# with a new robot id, and that robot joins mid-build from the reservoir.
-# (Restarting with the same id still hangs now and then; see deploy/FLEET.md.)
+# the coordinator has declared the robot lost, the agent is started again,
+# with the same robot id after odd kills and a new one after even kills, and
+# its robot joins mid-build from the reservoir. (A restarted agent may get its
+# assignment before the world state; faults.late_world forces that case.)
 #
 #   agent_kills.sh TERMES CHECKER LINK DATA_DIR PROFILES_DIR RESULTS_DIR DOMAIN
 termes=$1 checker=$2 linker=$3 data=$4 profiles=$5 results=$6 domain=$7
@@ -11,8 +12,8 @@ name=agent_kills
 . "$(dirname "$0")/lib.sh"
 fault_init
 kills=${TERMES_FAULT_KILLS:-3} every=4
-record injects "SIGKILL of a random one of 6 agent processes every $every s ($kills kills), each started again with a new robot once the old one is declared lost"
-record holds "every kill detected; work reassigned; the replacement robot joins; build completes; target reached; nothing applied twice; no rejection"
+record injects "SIGKILL of a random one of 6 agent processes every $every s ($kills kills), each started again once the old robot is declared lost: with the same robot id after odd kills, a new id after even kills"
+record holds "every kill detected; work reassigned; the restarted robot joins; build completes; target reached; nothing applied twice; no rejection"
 
 input=$data/taj_mahal.txt
 common=(--domain "$domain" --profile loopback --partition "faults-$$" --max-seconds 85)
@@ -52,8 +53,8 @@ for ((i = 1; i <= kills; ++i)); do
   reassign+=("$(secs "$killed" "$resumed")")
   wait_more "$dir/world.err" "robot $r (vanished|removed|was never)" "$drops" 10 ||
     die "the world never dropped robot $r"
-  # The agent comes back with a new robot: a replacement joins mid-build.
-  r=$next_id id[$k]=$next_id next_id=$((next_id + 1))
+  # The agent comes back, as the same robot or a replacement joining mid-build.
+  if ((i % 2 == 0)); then r=$next_id id[$k]=$next_id next_id=$((next_id + 1)); fi
   joins=$(grep -c "robot $r joins at tick" "$dir/coordinator.err")
   restarted=$(now_ms)
   mv "$dir/agent$k.err" "$dir/agent$k.killed$i.err"
@@ -87,5 +88,5 @@ for k in ticks operations robots_lost reassignments resumptions; do
   record "$k" "$(value_of "$dir/coordinator.out" $k)"
 done
 check_world "$input"
-finish passed "$kills kills: detected in at most $(max "${detect[@]}") s, work reassigned in at most $(max "${reassign[@]}") s, ${#rejoin[@]} replacement robots joined (at most $(max "${rejoin[@]}") s); built in $(secs "$begin" "$end") s"
+finish passed "$kills kills: detected in at most $(max "${detect[@]}") s, work reassigned in at most $(max "${reassign[@]}") s, ${#rejoin[@]} restarted robots joined (at most $(max "${rejoin[@]}") s); built in $(secs "$begin" "$end") s"
 echo "agent_kills: passed"
