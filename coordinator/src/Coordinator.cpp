@@ -165,12 +165,19 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
     // It is on `cell` at time `hold` in any case; later is open. With its
     // way back gone altogether, does the trip gain? If not, holding the
     // leader anywhere cannot help either.
+    const int64_t must_end_before = trip.end - options_.convoy_min_gain + 1;
     table_.ghost(leader, hold + 1);
-    const auto free_run = plan_trip(table_, req, options_.convoy_max_expansions, trip.end);
+    const auto free_run = plan_trip(table_, req, options_.convoy_max_expansions, must_end_before);
     table_.unghost();
     if (!free_run) continue;
     Reservations released = table_;
     released.release(leader, hold + 1);
+    // Nor can it help if the leader, even alone, could not be back soon
+    // enough to make up for the most the trip can gain.
+    const TripRequest way_back{leader, Op::Add, cell, hold, cell};
+    if (!plan_trip(released, way_back, options_.convoy_max_expansions,
+                   l.free_from + (trip.end - free_run->end)))
+      continue;
     // Where the new trip leaves the leader room: its cell, or a neighbour
     // it can step to (the way back is planned from its cell in any case).
     int32_t room[5];
@@ -190,13 +197,13 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
       joint.park(leader, room[i]);
       // A trip that never comes to the leader's room stays the best one.
       mine = uses(*free_run, room[i])
-                 ? plan_trip(joint, req, options_.convoy_max_expansions, trip.end)
+                 ? plan_trip(joint, req, options_.convoy_max_expansions, must_end_before)
                  : free_run;
       if (!mine) continue;
       reserve_trip(joint, robot, *mine, now_);
       joint.unpark(room[i]);
-      back = plan_trip(joint, TripRequest{leader, Op::Add, cell, hold, cell},
-                       options_.convoy_max_expansions, l.free_from + (trip.end - mine->end));
+      back = plan_trip(joint, way_back, options_.convoy_max_expansions,
+                       l.free_from + (trip.end - mine->end));
       // No block may change under the leader's way back between the hold
       // and its passing: then, whenever a coordinator restarts (and drops
       // the promised blocks), the rest of that way is still there.

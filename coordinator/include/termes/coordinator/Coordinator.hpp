@@ -24,11 +24,13 @@ struct CoordinatorOptions {
   int32_t convoy_leaders = 2;
   /// Ticks a trip must wait for others before a convoy is tried for it.
   int64_t convoy_min_wait = 4;
+  /// Ticks sooner the trip must be back for a convoy to be worth it.
+  int64_t convoy_min_gain = 4;
   /// Leaders tried in one tick, over all its trips: bounds the cost of a
   /// tick in which many robots set out.
   int32_t convoy_tries_per_tick = 2;
   /// Search effort for each what-if trip of a convoy.
-  int64_t convoy_max_expansions = 10000;
+  int64_t convoy_max_expansions = 2000;
 };
 
 /// Counters the coordinator keeps while it runs.
