@@ -87,9 +87,8 @@ struct CoordinatorStats {
 /// the new trip gains more time than the leader loses, and if the leader's
 /// way back does not walk on the new trip's block (so that a restart before
 /// the block is placed can still take the leader off). Only the leader's
-/// own future positions change: every other promise was planned around the
-/// old way back, which held more, and the new way back is planned around
-/// them all, so every promise is still conflict-free.
+/// own future positions change, and they are planned around every other
+/// promise, so all stay pairwise free of conflicts.
 class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
