@@ -158,8 +158,8 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "\nTree choice for the team (--objective makespan) at K = 1, 3 and 8: every "
              "strategy but tbt, simulated; rmst's single trunk against the fastest tree. "
              "team speed-up = best makespan with 1 robot / best makespan with K, each over "
-             "the same trees (the search tree is planned anew each time, with a {:.0f} s "
-             "limit).\n\n",
+             "the same trees (three searched trees, seeds 1 to 3, planned anew each time "
+             "with a {:.0f} s limit each).\n\n",
              options.search_seconds);
   fmt::print(out,
              "| Instance | K | rmst ops | rmst makespan | best tree | its ops | its makespan | "
@@ -179,9 +179,12 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
       progress.done();
       const auto rmst = std::find_if(trials.begin(), trials.end(),
                                      [](const sim::TreeTrial& t) { return t.tree == "rmst"; });
-      const auto chosen = std::find_if(trials.begin(), trials.end(), [&](const sim::TreeTrial& t) {
-        return t.tree == best.tree;
-      });
+      // The chosen plan is the fastest trial, fewer operations on ties (the
+      // three searched trees share one name).
+      const auto chosen =
+          std::min_element(trials.begin(), trials.end(), [](const auto& a, const auto& b) {
+            return std::pair(a.makespan, a.operations) < std::pair(b.makespan, b.operations);
+          });
       if (options.check && !sim::check_plan(best).ok()) ++illegal;
       if (k == 1) solo = chosen->makespan;
       const double team = static_cast<double>(solo) / static_cast<double>(chosen->makespan);

@@ -16,9 +16,16 @@ Plan plan_for_makespan(const HeightMap& input, const planner::PlannerOptions& ba
   kinds.push_back(planner::TreeKind::Search);
   Plan best;
   int64_t best_makespan = std::numeric_limits<int64_t>::max();
+  // Tree search with three seeds: searched trees of the same block count
+  // differ a lot for a team (on the Eiffel Tower with 8 robots, one seed in
+  // four gives a tree 14 % slower than the rest).
+  constexpr int kSearchSeeds = 3;
+  for (int i = 0; i < kSearchSeeds - 1; ++i) kinds.push_back(planner::TreeKind::Search);
+  uint64_t seed = base.search.seed;
   for (planner::TreeKind kind : kinds) {
     planner::PlannerOptions options = base;
     options.tree = kind;
+    if (kind == planner::TreeKind::Search) options.search.seed = seed++;
     Plan plan = planner::make_plan(input, options);
     const int64_t makespan = simulate(plan, sim).schedule.makespan;
     if (trials) trials->push_back({plan.tree, plan.operations(), makespan});

@@ -20,7 +20,8 @@ struct TreeTrial {
 /// rather than for the block count. rmst trees often hang the whole
 /// structure off one trunk that every trip queues on; other trees (more
 /// trunks, shorter trips) may cost blocks and still finish sooner. Plans
-/// with every strategy but tbt, including tree search, simulates each with
+/// with every strategy but tbt, and tree search with three seeds (from
+/// base.search.seed on), simulates each with
 /// `sim.robots`, and returns the plan with the shortest makespan (fewer
 /// operations on ties). Every trial is recorded in `trials` if given.
 Plan plan_for_makespan(const HeightMap& input, const planner::PlannerOptions& base,
