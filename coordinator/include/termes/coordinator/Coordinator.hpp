@@ -27,8 +27,10 @@ struct CoordinatorOptions {
   /// Ticks sooner the trip must be back for a convoy to be worth it.
   int64_t convoy_min_gain = 4;
   /// Leaders tried in one tick, over all its trips: bounds the cost of a
-  /// tick in which many robots set out.
-  int32_t convoy_tries_per_tick = 2;
+  /// tick in which many robots set out. (2 gains about 1 % more makespan
+  /// on Table 2 with 8 robots, and costs disney_hall with 32 robots about
+  /// 0.15 ms more per planning tick, past the 1 ms.)
+  int32_t convoy_tries_per_tick = 1;
   /// Search effort for each what-if trip of a convoy.
   int64_t convoy_max_expansions = 2000;
 };
