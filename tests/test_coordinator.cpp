@@ -245,6 +245,17 @@ int64_t earliest_return(const coordinator::Reservations& table, const coordinato
   return -1;
 }
 
+// A block action on a random cell of a 5x5 table, that the cell's height
+// allows once every promise on it is kept, for a robot setting out within
+// 8 ticks.
+coordinator::TripRequest random_request(const coordinator::Reservations& table, SplitMix64& rng,
+                                        int32_t robot) {
+  const auto cell = static_cast<int32_t>(rng.next() % 25);
+  const int32_t h = table.height(cell, table.last_use(cell) + 1);
+  const Op op = h > 0 && rng.next() % 2 ? Op::Remove : Op::Add;
+  return {robot, op, cell, static_cast<int64_t>(rng.next() % 8)};
+}
+
 TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
   // Robots promised one after another on random small worlds: every trip
   // replays legally against the table it was planned on, and comes back
@@ -256,10 +267,7 @@ TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
     coordinator::Reservations table(g, start);
     SplitMix64 rng(seed);
     for (int32_t robot = 0; robot < 12; ++robot) {
-      const auto cell = static_cast<int32_t>(rng.next() % 25);
-      const int32_t h = table.height(cell, table.last_use(cell) + 1);
-      const Op op = h > 0 && rng.next() % 2 ? Op::Remove : Op::Add;
-      const coordinator::TripRequest q{robot, op, cell, static_cast<int64_t>(rng.next() % 8)};
+      const coordinator::TripRequest q = random_request(table, rng, robot);
       const auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30);
       const int64_t horizon = table.quiet_from() + 4 * 25 + 8;
       const int64_t best = earliest_return(table, q, horizon);
@@ -366,10 +374,7 @@ TEST(Reservations, AGhostIsAnsweredAsIfReleased) {
     coordinator::Reservations table(g, start);
     SplitMix64 rng(seed);
     for (int32_t robot = 0; robot < 8; ++robot) {
-      const auto cell = static_cast<int32_t>(rng.next() % 25);
-      const int32_t h = table.height(cell, table.last_use(cell) + 1);
-      const Op op = h > 0 && rng.next() % 2 ? Op::Remove : Op::Add;
-      const coordinator::TripRequest q{robot, op, cell, static_cast<int64_t>(rng.next() % 8)};
+      const coordinator::TripRequest q = random_request(table, rng, robot);
       if (auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30))
         coordinator::reserve_trip(table, robot, *trip, q.earliest);
     }
