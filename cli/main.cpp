@@ -523,7 +523,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   simc->add_option("--convoy-leaders", sim_args.options.coordinator.convoy_leaders,
-                   "Robots on the grid a waiting trip may ask to wait for it (convoys); 0 = none")
+                   "Robots on the grid that one tick's trips may ask to wait for them (convoys); "
+                   "0 = none")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   simc->add_option("-o,--output", sim_args.output,

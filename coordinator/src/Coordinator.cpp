@@ -145,11 +145,10 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
   }
   std::sort(leaders.begin(), leaders.end(),
             [&](int32_t a, int32_t b) { return robots_[a].free_from > robots_[b].free_from; });
-  if (static_cast<int32_t>(leaders.size()) > options_.convoy_leaders)
-    leaders.resize(static_cast<size_t>(options_.convoy_leaders));
+  if (static_cast<int32_t>(leaders.size()) > convoy_tries_left_)
+    leaders.resize(static_cast<size_t>(std::max(convoy_tries_left_, 0)));
   const TripRequest req = request(robot, task);
   for (int32_t leader : leaders) {
-    if (convoy_tries_left_ <= 0) break;
     --convoy_tries_left_;
     Robot& l = robots_[leader];
     // The leader holds where it is once it has acted, instead of walking
@@ -286,7 +285,7 @@ void Coordinator::assign(int32_t robot) {
   const int32_t task = candidates[best];
   for (size_t i = 0; i < candidates.size(); ++i)
     if (i != best) push_ready(candidates[i]);
-  if (options_.convoy_leaders > 0 && try_convoy(robot, task, best_trip)) {
+  if (convoy_tries_left_ > 0 && try_convoy(robot, task, best_trip)) {
     record(robot, task, best_trip);  // try_convoy has reserved it
     return;
   }
@@ -294,7 +293,7 @@ void Coordinator::assign(int32_t robot) {
 }
 
 std::vector<ScheduleEvent> Coordinator::step() {
-  convoy_tries_left_ = options_.convoy_tries_per_tick;
+  convoy_tries_left_ = options_.convoy_leaders;
   evacuate_parked();
   // No new work while someone is still stuck on the grid: the fallback of
   // every trip, the quiet grid, needs everyone else off it.

@@ -19,18 +19,16 @@ struct CoordinatorOptions {
   /// Ready tasks, most urgent first, that a free robot tries before it
   /// takes the one whose trip ends first.
   int32_t candidates = 4;
-  /// Robots out on a trip, latest back first, that a new trip may ask to
-  /// wait where they acted, in a convoy (see Coordinator); 0 = never.
-  int32_t convoy_leaders = 2;
+  /// Robots out on the grid that the trips of one tick may, in all, try as
+  /// a convoy's leader (see Coordinator); 0 = no convoys. It bounds the
+  /// cost of a tick in which many robots set out: 2 gains about 1 % more
+  /// makespan on Table 2 with 8 robots, and takes disney_hall with 32
+  /// robots about 0.15 ms more per planning tick, past the 1 ms.
+  int32_t convoy_leaders = 1;
   /// Ticks a trip must wait for others before a convoy is tried for it.
   int64_t convoy_min_wait = 4;
   /// Ticks sooner the trip must be back for a convoy to be worth it.
   int64_t convoy_min_gain = 4;
-  /// Leaders tried in one tick, over all its trips: bounds the cost of a
-  /// tick in which many robots set out. (2 gains about 1 % more makespan
-  /// on Table 2 with 8 robots, and costs disney_hall with 32 robots about
-  /// 0.15 ms more per planning tick, past the 1 ms.)
-  int32_t convoy_tries_per_tick = 1;
   /// Search effort for each what-if trip of a convoy.
   int64_t convoy_max_expansions = 2000;
 };
