@@ -67,7 +67,8 @@ struct CoordinatorStats {
 ///
 /// Why this cannot deadlock: a robot only leaves the reservoir with a whole
 /// trip, out and back, that conflicts with no promise made before it, and
-/// promises are never revised. Waiting happens in the reservoir, where
+/// promises are never revised but for a convoy leader's way back (below).
+/// Waiting happens in the reservoir, where
 /// nobody collides, or on cells the waiting robot has reserved. A head-on
 /// meeting on a one-lane ramp is never planned, because the later robot's
 /// trip is searched around the earlier one's. And a trip always exists:
@@ -84,9 +85,10 @@ struct CoordinatorStats {
 /// robot out on the grid. That robot (the leader) then holds its cell from
 /// its action on, the new trip is planned around it, and the leader's way
 /// back is planned again, around everything. The coordinator keeps this if
-/// the new trip gains more time than the leader loses, and if the leader's
-/// way back does not walk on the new trip's block (so that a restart before
-/// the block is placed can still take the leader off). Only the leader's
+/// the new trip gains more time than the leader loses, and if no block is
+/// promised on a cell of the leader's new way back between its hold and its
+/// passing (so that a restart, which drops promised blocks, can still take
+/// the leader off). Only the leader's
 /// own future positions change, and they are planned around every other
 /// promise, so all stay pairwise free of conflicts.
 class Coordinator {
