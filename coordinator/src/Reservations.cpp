@@ -31,7 +31,7 @@ int32_t Reservations::occupant(int32_t cell, int64_t time) const {
   return it != s.end() && it->time == time && !ghosted(*it) ? it->robot : kNobody;
 }
 
-int64_t Reservations::last_use_without_ghost(int32_t cell) const {
+int64_t Reservations::latest_listed_use(int32_t cell) const {
   const auto& s = stays_[cell];
   auto it = s.rbegin();
   while (it != s.rend() && ghosted(*it)) ++it;
@@ -116,8 +116,7 @@ void Reservations::release(int32_t robot, int64_t time) {
         s.begin(), s.end(), [&](const Stay& a) { return a.robot == robot && a.time >= time; });
     if (end == s.end()) continue;
     s.erase(end, s.end());
-    last_use_[c] = std::max(s.empty() ? int64_t{-1} : s.back().time,
-                            changes_[c].empty() ? int64_t{-1} : changes_[c].back().tick);
+    last_use_[c] = latest_listed_use(c);
   }
 }
 

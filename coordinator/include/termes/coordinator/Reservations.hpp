@@ -38,7 +38,7 @@ class Reservations {
   bool changes_between(int32_t cell, int64_t from, int64_t to) const;
   /// Latest time at which a promised walk or action depends on `cell`'s height.
   int64_t last_use(int32_t cell) const {
-    return ghost_ == kNobody ? last_use_[cell] : last_use_without_ghost(cell);
+    return ghost_ == kNobody ? last_use_[cell] : latest_listed_use(cell);
   }
   /// From this time on, every promised trip is over: the grid is empty and
   /// the heights no longer change.
@@ -71,7 +71,9 @@ class Reservations {
     int32_t height_after;
   };
   bool ghosted(const Stay& s) const { return s.robot == ghost_ && s.time >= ghost_from_; }
-  int64_t last_use_without_ghost(int32_t cell) const;
+  /// The latest stay or block action still listed for `cell`, a ghost's
+  /// stays left out.
+  int64_t latest_listed_use(int32_t cell) const;
   Grid grid_;
   int32_t ghost_ = kNobody;
   int64_t ghost_from_ = 0;
