@@ -300,8 +300,10 @@ class WorldNode {
     if (pending_.empty()) return;
     const PendingTick& p = pending_.begin()->second;
     const auto now = Clock::now();
+    if (now - last_wait_report_ < 1s)
+      return;  // before the median, which every loop turn would sort
     const auto usual = long_wait();
-    if (now - p.first_seen < usual || now - last_wait_report_ < 1s) return;
+    if (now - p.first_seen < usual) return;
     last_wait_report_ = now;
     std::string waits;
     if (static_cast<int32_t>(p.assigned.size()) < p.expected && !p.orphaned)
