@@ -27,7 +27,7 @@ namespace {
 
 constexpr std::array<int32_t, 7> kTeams = {1, 2, 3, 4, 8, 16, 32};
 // Team sizes at which the tree is chosen for the team.
-constexpr std::array<int32_t, 3> kTreeTeams = {1, 3, 8};
+constexpr std::array<int32_t, 5> kTreeTeams = {1, 2, 3, 4, 8};
 
 struct Instance {
   std::string name;
@@ -155,17 +155,18 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   }
 
   fmt::print(out,
-             "\nTree choice for the team (--objective makespan) at K = 1, 3 and 8: every "
+             "\nTree choice for the team (--objective makespan) at K = 1, 2, 3, 4 and 8: every "
              "strategy but tbt, simulated; rmst's single trunk against the fastest tree. "
              "team speed-up = best makespan with 1 robot / best makespan with K, each over "
              "the same trees (three searched trees, seeds 1 to 3, planned anew each time "
-             "with a {:.0f} s limit each).\n\n",
+             "with a {:.0f} s limit each). LB is the chosen plan's own bound, as in the table "
+             "above; the chosen schedule is simulated again and checked.\n\n",
              options.search_seconds);
   fmt::print(out,
              "| Instance | K | rmst ops | rmst makespan | best tree | its ops | its makespan | "
-             "gain | team speed-up |\n");
-  fmt::print(out, "|---|---:|---:|---:|---|---:|---:|---:|---:|\n");
-  int team3_ok = 0, team8_ok = 0;
+             "its LB | makespan/LB | gain | team speed-up | legal |\n");
+  fmt::print(out, "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n");
+  int team3_ok = 0, team8_ok = 0, team_ratio_ok = 0, team_ratio_cells = 0;
   for (const Instance& inst : all) {
     if (!inst.table2) continue;
     int64_t solo = 0;
@@ -186,14 +187,24 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
             return std::pair(a.makespan, a.operations) < std::pair(b.makespan, b.operations);
           });
       if (options.check && !sim::check_plan(best).ok()) ++illegal;
+      // The simulator is deterministic, so this is the chosen trial's
+      // schedule; judging it keeps the table's every schedule checked.
+      const Run again = run(best, {.robots = k}, options);
+      const bool legal = again.legal && again.result.schedule.makespan == chosen->makespan;
+      illegal += legal ? 0 : 1;
       if (k == 1) solo = chosen->makespan;
       const double team = static_cast<double>(solo) / static_cast<double>(chosen->makespan);
+      const double ratio =
+          static_cast<double>(chosen->makespan) / static_cast<double>(chosen->lower_bound);
       if (k == 3 && team >= 2.5) ++team3_ok;
       if (k == 8 && team >= 5.0) ++team8_ok;
-      fmt::print(out, "| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} |\n", inst.name, k,
-                 rmst->operations, rmst->makespan, chosen->tree, chosen->operations,
-                 chosen->makespan,
-                 static_cast<double>(rmst->makespan) / static_cast<double>(chosen->makespan), team);
+      ++team_ratio_cells;
+      team_ratio_ok += ratio <= 1.3 ? 1 : 0;
+      fmt::print(out, "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} |\n",
+                 inst.name, k, rmst->operations, rmst->makespan, chosen->tree, chosen->operations,
+                 chosen->makespan, chosen->lower_bound, ratio,
+                 static_cast<double>(rmst->makespan) / static_cast<double>(chosen->makespan), team,
+                 options.check ? (legal ? "yes" : "NO") : "unchecked");
     }
   }
 
@@ -227,10 +238,10 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "plan's trip ticks: {}; disney_hall K=32 coordinator time per tick: median {:.4f} ms "
              "over all ticks (target < 1 ms), mean {:.3f} ms, median {:.3f} ms over ticks that "
              "planned a trip; with the tree chosen for the team, team speed-up >= 2.5 at K=3 on "
-             "{}/{}, >= 5 at K=8 on {}/{}\n",
+             "{}/{}, >= 5 at K=8 on {}/{}, makespan <= 1.3 LB for K <= 8 in {}/{} cells\n",
              speedup3_ok, table2_models, speedup8_ok, table2_models, ratio_ok, ratio_cells,
              honest ? "yes" : "NO", disney_all_median_ms, disney_mean_ms, disney_median_ms,
-             team3_ok, table2_models, team8_ok, table2_models);
+             team3_ok, table2_models, team8_ok, table2_models, team_ratio_ok, team_ratio_cells);
   fmt::print(out, "illegal schedules or plans: {}\n", illegal);
   return illegal ? 1 : 0;
 }

@@ -27,8 +27,9 @@ Plan plan_for_makespan(const HeightMap& input, const planner::PlannerOptions& ba
     options.tree = kind;
     if (kind == planner::TreeKind::Search) options.search.seed = seed++;
     Plan plan = planner::make_plan(input, options);
-    const int64_t makespan = simulate(plan, sim).schedule.makespan;
-    if (trials) trials->push_back({plan.tree, plan.operations(), makespan});
+    const SimResult result = simulate(plan, sim);
+    const int64_t makespan = result.schedule.makespan;
+    if (trials) trials->push_back({plan.tree, plan.operations(), makespan, result.lower_bound});
     if (makespan < best_makespan ||
         (makespan == best_makespan && plan.operations() < best.operations())) {
       best_makespan = makespan;

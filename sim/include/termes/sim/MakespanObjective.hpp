@@ -14,6 +14,7 @@ struct TreeTrial {
   std::string tree;
   int64_t operations = 0;
   int64_t makespan = 0;
+  int64_t lower_bound = 0;  ///< LB_K of this plan for the team (SimResult::lower_bound)
 };
 
 /// `--objective makespan`: the outer loop picks the tree for the team
