@@ -100,6 +100,7 @@ wire::RobotState_ to_wire(const RobotStatus& status, const Grid& grid) {
   m.carrying(status.carrying);
   m.health(static_cast<uint8_t>(status.health));
   m.stamp_ns(status.stamp_ns);
+  m.executing_sequence(status.executing);
   return m;
 }
 
@@ -114,12 +115,23 @@ Decoded<RobotStatus> from_wire(const wire::RobotState_& m, const Grid& grid) {
   }
   if (m.stamp_ns() < 0)
     return refuse<RobotStatus>(type, fmt::format("stamp_ns {} is negative", m.stamp_ns()));
+  if (m.executing_sequence() != 0 && m.executing_sequence() <= m.sequence_number()) {
+    return refuse<RobotStatus>(
+        type, fmt::format("executing_sequence {} is not above sequence_number {}, the last it "
+                          "executed",
+                          m.executing_sequence(), m.sequence_number()));
+  }
+  if (m.executing_sequence() > limits::kMaxSequence) {
+    return refuse<RobotStatus>(type, fmt::format("executing_sequence {} is above the limit {}",
+                                                 m.executing_sequence(), limits::kMaxSequence));
+  }
   RobotStatus s;
   s.robot = m.robot_id();
   s.sequence = m.sequence_number();
   s.carrying = m.carrying();
   s.health = static_cast<RobotHealth>(m.health());
   s.stamp_ns = m.stamp_ns();
+  s.executing = m.executing_sequence();
   if (m.on_grid()) {
     if (auto p = cell_problem(grid, m.row(), m.col()); !p.empty())
       return refuse<RobotStatus>(type, p);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -56,6 +57,29 @@ struct Robot {
 /// has not settled that tick (a restarted world has forgotten the result).
 constexpr auto kResendPeriod = 500ms;
 
+/// A test hook that makes one assignment lost for real: with
+/// TERMES_TEST_DROP_ASSIGNMENT=N in its environment, an agent throws away
+/// the N-th new assignment its robots receive, unacknowledged, as if the
+/// network had lost it (tests/faults/lost_assignment.sh; a reliable topic
+/// offers no way to lose exactly one sample). 0 or unset: none.
+constexpr const char* kDropAssignmentVariable = "TERMES_TEST_DROP_ASSIGNMENT";
+uint64_t drop_assignment_from_environment() {
+  const char* v = std::getenv(kDropAssignmentVariable);
+  if (v == nullptr || *v == '\0') return 0;
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(v, &end, 10);
+  return end != nullptr && *end == '\0' ? n : 0;
+}
+
+/// What robot `r` reports: its status, with the assignment it has taken
+/// and not finished (its acknowledgement). Call with r.mutex held.
+dds::RobotStatus report_of(const Robot& r) {
+  dds::RobotStatus s = r.status;
+  const uint64_t taken = std::max(r.executing, r.next ? r.next->sequence : 0);
+  s.executing = taken > s.sequence ? taken : 0;
+  return s;
+}
+
 class AgentNode {
  public:
   AgentNode(const AgentOptions& options, const DriverFactory& drivers)
@@ -78,6 +102,9 @@ class AgentNode {
       if (!r->driver) throw dds::DdsError(fmt::format("no driver for robot {}", r->id));
       robots_.push_back(std::move(r));
     }
+    if (drop_assignment_ > 0)
+      fmt::print(stderr, "termes agent: {}={}: the robots' assignment number {} will be dropped\n",
+                 kDropAssignmentVariable, drop_assignment_, drop_assignment_);
   }
 
   ~AgentNode() {
@@ -173,6 +200,7 @@ class AgentNode {
       for (auto& [id, m] : newest) raw_.push_back(std::move(m));
       return;
     }
+    bool acknowledge = false;
     for (const auto& m : std::exchange(raw_, {})) {
       Robot* r = robot(m.robot_id());
       const auto a = dds::from_wire(m, *g);
@@ -180,8 +208,25 @@ class AgentNode {
         refused(a.error());
         continue;
       }
-      dispatch(*r, *a);
+      if (drop_assignment_ > 0 && is_new(*r, a->sequence) &&
+          ++new_assignments_ == drop_assignment_) {
+        fmt::print(stderr,
+                   "termes agent: robot {}: dropping assignment {} (tick {}) unacknowledged, as "
+                   "{}={} asks\n",
+                   r->id, a->sequence, a->tick, kDropAssignmentVariable, drop_assignment_);
+        continue;
+      }
+      acknowledge |= dispatch(*r, *a);
     }
+    // The acknowledgement: the robots' states now name what they took.
+    if (acknowledge) publish_states();
+  }
+
+  /// Whether `sequence` is an assignment robot `r` has not had yet.
+  static bool is_new(Robot& r, uint64_t sequence) {
+    std::lock_guard<std::mutex> lock(r.mutex);
+    return sequence > r.status.sequence && sequence != r.executing &&
+           (!r.next || r.next->sequence < sequence);
   }
 
   /// Says once if no world state has come 5 s after the start: robots
@@ -256,8 +301,12 @@ class AgentNode {
     resent_ += again.size();
   }
 
-  void dispatch(Robot& r, const dds::Assignment& a) {
+  /// Hands `a` to its robot. True if the robot has taken it and is to say
+  /// so in its state (a new assignment, or one it has taken already and
+  /// the coordinator published again, not having seen it acknowledged).
+  bool dispatch(Robot& r, const dds::Assignment& a) {
     std::optional<dds::ActionResult> resend;
+    bool taken = false;
     {
       std::lock_guard<std::mutex> lock(r.mutex);
       if (a.sequence <= r.status.sequence) {
@@ -267,9 +316,13 @@ class AgentNode {
       } else if (a.sequence != r.executing && (!r.next || r.next->sequence < a.sequence)) {
         r.next = a;
         r.wake.notify_one();
+        taken = true;
+      } else {
+        taken = true;  // it has it: acknowledge it again
       }
     }
     if (resend) results_.write(dds::to_wire(*resend, grid()));
+    return taken;
   }
 
   void work(Robot& r) {
@@ -337,7 +390,6 @@ class AgentNode {
           outcome == DriverOutcome::Done ? dds::ActionStatus::Done : dds::ActionStatus::Failed;
       result.action = a.action;
       result.cell = a.cell;
-      dds::RobotStatus after;
       {
         std::lock_guard<std::mutex> lock(r.mutex);
         dds::RobotStatus& s = r.status;
@@ -370,26 +422,30 @@ class AgentNode {
         r.executing = 0;
         r.recent[a.sequence] = result;
         while (r.recent.size() > kRecentResults) r.recent.erase(r.recent.begin());
-        after = s;
       }
-      after.stamp_ns = dds::wall_ns();
       const Grid g = c.grid;
       results_.write(dds::to_wire(result, g));
-      states_.write(dds::to_wire(after, g));
+      publish_state(r, g);
     }
+  }
+
+  /// Publishes robot `r`'s state as it stands. States are written in the
+  /// order they are read (state_write_), so an older snapshot never
+  /// overtakes a newer one and takes back an acknowledgement or a result.
+  void publish_state(Robot& r, const Grid& g) {
+    std::lock_guard<std::mutex> order(state_write_);
+    dds::RobotStatus s;
+    {
+      std::lock_guard<std::mutex> lock(r.mutex);
+      s = report_of(r);
+    }
+    s.stamp_ns = dds::wall_ns();
+    states_.write(dds::to_wire(s, g));
   }
 
   void publish_states() {
     const Grid g = grid();
-    for (auto& r : robots_) {
-      dds::RobotStatus s;
-      {
-        std::lock_guard<std::mutex> lock(r->mutex);
-        s = r->status;
-      }
-      s.stamp_ns = dds::wall_ns();
-      states_.write(dds::to_wire(s, g));
-    }
+    for (auto& r : robots_) publish_state(*r, g);
   }
 
   void stop_threads() {
@@ -417,6 +473,9 @@ class AgentNode {
   SharedWorld world_;
   std::vector<std::unique_ptr<Robot>> robots_;
   std::vector<wire::Assignment_> raw_;  ///< this agent's robots' samples, not yet decoded
+  std::mutex state_write_;              ///< held while a robot state is read and written
+  const uint64_t drop_assignment_ = drop_assignment_from_environment();  ///< test hook; 0 = off
+  uint64_t new_assignments_ = 0;  ///< new assignments received, for the test hook
   std::atomic<bool> stop_{false};
   uint64_t refused_ = 0;
   std::atomic<uint64_t> executed_{0};       // actions the drivers carried out

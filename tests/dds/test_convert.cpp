@@ -32,7 +32,9 @@ TEST(DdsConvert, RobotStateRoundTripOnGridAndOff) {
   on.carrying = true;
   on.health = RobotHealth::Degraded;
   on.stamp_ns = 1'700'000'000'123'456'789;
+  on.executing = 18;
   const auto wire_on = to_wire(on, kGrid);
+  EXPECT_EQ(wire_on.executing_sequence(), 18u);
   EXPECT_TRUE(wire_on.on_grid());
   EXPECT_EQ(wire_on.row(), 3);
   EXPECT_EQ(wire_on.col(), 6);
@@ -45,6 +47,7 @@ TEST(DdsConvert, RobotStateRoundTripOnGridAndOff) {
   EXPECT_TRUE(back->carrying);
   EXPECT_EQ(back->health, RobotHealth::Degraded);
   EXPECT_EQ(back->stamp_ns, on.stamp_ns);
+  EXPECT_EQ(back->executing, 18u);
 
   RobotStatus off;
   off.robot = 0;
@@ -206,6 +209,42 @@ TEST(DdsConvert, RobotStateRefusesUnknownHealthBadHeightAndStrayOffGridCell) {
   m = good_state();
   m.stamp_ns(-5);
   expect_refused(from_wire(m, kGrid), "stamp_ns -5 is negative");
+}
+
+// The acknowledgement (executing_sequence) is an assignment the robot has
+// not finished: above the last one it executed, or 0.
+TEST(DdsConvert, RobotStateRefusesAnAcknowledgementAtOrBelowWhatItExecuted) {
+  auto m = good_state();
+  m.sequence_number(7);
+  m.executing_sequence(0);
+  EXPECT_TRUE(from_wire(m, kGrid));
+  m.executing_sequence(8);
+  EXPECT_TRUE(from_wire(m, kGrid));
+  m.executing_sequence(7);
+  expect_refused(from_wire(m, kGrid),
+                 "RobotState_: executing_sequence 7 is not above sequence_number 7");
+  m.executing_sequence(3);
+  expect_refused(from_wire(m, kGrid), "executing_sequence 3 is not above sequence_number 7");
+  m.executing_sequence(UINT64_MAX);
+  expect_refused(from_wire(m, kGrid), "executing_sequence 18446744073709551615 is above the limit");
+}
+
+// What a robot's state says of an outstanding assignment: only the
+// assignment itself, or a later one executed, acknowledges it.
+TEST(DdsConvert, AcknowledgementOfAnOutstandingAssignment) {
+  RobotStatus s;
+  s.sequence = 4;
+  EXPECT_EQ(acknowledgement(s, 5), Acknowledgement::None);  // not received (yet)
+  s.executing = 5;
+  EXPECT_EQ(acknowledgement(s, 5), Acknowledgement::Received);
+  s.executing = 0;
+  s.sequence = 5;
+  EXPECT_EQ(acknowledgement(s, 5), Acknowledgement::Received);  // done; its result is coming
+  s.sequence = 3;
+  s.executing = 4;
+  EXPECT_EQ(acknowledgement(s, 5), Acknowledgement::Stale);  // a state from before it took 5
+  s.executing = 9;
+  EXPECT_EQ(acknowledgement(s, 5), Acknowledgement::Unknown);  // 9 was never sent
 }
 
 msg::dds_::Assignment_ good_assignment() {

@@ -242,8 +242,34 @@ TEST(AgentNode, AnswersARedeliveryWithoutActingTwiceAndRefusesTheImpossible) {
   }));
   EXPECT_EQ(state->cell, grid.index(0, 2)) << "a refused move moved the robot";
 
+  // An assignment for a tick the world has not reached: the robot takes it
+  // and says so at once in its state (executing_sequence, its
+  // acknowledgement), while it waits for the world's heights of that tick
+  // and before any result.
+  ASSERT_TRUE(
+      assignments.write(to_wire(assignment(7, 3, 2, RobotAction::Move, grid.index(1, 2)), grid)));
+  ASSERT_TRUE(eventually(
+      [&] {
+        drain();
+        return state->executing == 3;
+      },
+      1500ms))
+      << "robot 7 did not acknowledge assignment 3 while waiting for the world\n"
+      << agent.err();
+  EXPECT_EQ(state->sequence, 2u);
+  EXPECT_EQ(answers.count(3), 0u) << "answered before the world reached its tick";
+  world.tick = 2;
+  worlds.write(to_wire(world));
+  ASSERT_TRUE(eventually([&] {
+    drain();
+    return answers.count(3) && state->sequence == 3;
+  })) << agent.err();
+  EXPECT_EQ(answers[3].front().status, ActionStatus::Done);
+  EXPECT_EQ(state->cell, grid.index(1, 2));
+  EXPECT_EQ(state->executing, 0u) << "a finished assignment is still acknowledged as taken";
+
   // Malformed: an unknown action code. Refused on stderr, no answer.
-  auto bad = to_wire(assignment(7, 3, 2, RobotAction::Move, grid.index(1, 2)), grid);
+  auto bad = to_wire(assignment(7, 4, 3, RobotAction::Move, grid.index(1, 3)), grid);
   bad.action(9);
   ASSERT_TRUE(assignments.write(bad));
   ASSERT_TRUE(eventually([&] { return agent.err().find("refused a sample") != std::string::npos; }))
@@ -256,7 +282,7 @@ TEST(AgentNode, AnswersARedeliveryWithoutActingTwiceAndRefusesTheImpossible) {
     drain();
     return disposed;
   })) << "the agent left without disposing of its robot";
-  EXPECT_EQ(answers.count(3), 0u);
+  EXPECT_EQ(answers.count(4), 0u);
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ target_link_libraries(termes_fault_link PRIVATE termes_warnings)
 set(TERMES_FAULT_RESULTS ${CMAKE_BINARY_DIR}/reliability)
 set(TERMES_FAULT_DOMAIN_BASE 180 CACHE STRING "first DDS domain id of the fault tests")
 foreach(test packet_loss partition agent_kills coordinator_restart world_restart checker_selftest
-    late_world)
+    late_world lost_assignment)
   list(LENGTH _fault_tests _fault_n)
   list(APPEND _fault_tests ${test})
   math(EXPR domain "${TERMES_FAULT_DOMAIN_BASE} + ${_fault_n}")

@@ -6,7 +6,9 @@
 # agent) is the first of the tick's six assignments, robots 2..6 (another
 # agent) come after it. Each robot must act on its assignment when the
 # world state comes, without waiting for the coordinator to publish it
-# again (which it does only after max(1 s, 2x the action's unscaled time)).
+# again (which it did only after max(1 s, 2x the action's unscaled time),
+# and now does after 1 s if the robot has not acknowledged it: not needed
+# here, so the test still wants no re-send).
 #
 #   late_world.sh TERMES CHECKER LINK DATA_DIR PROFILES_DIR RESULTS_DIR DOMAIN
 termes=$1 checker=$2 linker=$3 data=$4 profiles=$5 results=$6 domain=$7

@@ -102,14 +102,25 @@ struct Outstanding {
   Clock::time_point last_sent{};             ///< when it was last published
   std::chrono::duration<double> expected{};  ///< how long the action should take
   int32_t sends = 1;
+  /// The robot's state says it has the assignment (RobotState_'s
+  /// executing_sequence), as of the last look.
+  bool acknowledged = false;
+  bool ack_refused = false;  ///< a stale or unknown acknowledgement was logged
 };
 
-/// An assignment unanswered for this long (or twice its action's expected
-/// time, if longer) is published again. A reader matched after the first
-/// write never sees it (volatile durability), e.g. a restarted agent's;
-/// agents never act twice on one sequence number and answer a repeat with
-/// the result they already have.
+/// An assignment neither answered nor acknowledged for this long is
+/// published again: it was lost on the way (e.g. to a reader matched after
+/// it was written, or an agent that could not decode it yet). A robot
+/// acknowledges an assignment in its state as soon as it takes it (about
+/// 100 ms), whatever its --time-scale, which the coordinator does not
+/// know. Agents never act twice on one sequence number and answer a repeat
+/// with the result they already have, or acknowledge it again.
 constexpr auto kResendAfter = std::chrono::seconds(1);
+/// An acknowledged assignment is published again only when it has gone
+/// unanswered for this long, or twice its action's expected (unscaled)
+/// time if longer: the robot has it, and a robot that dies is noticed by
+/// the liveliness of its state.
+constexpr auto kResendAcknowledgedAfter = std::chrono::seconds(10);
 
 class CoordinatorNode {
  public:
@@ -482,18 +493,44 @@ class CoordinatorNode {
     return out;
   }
 
+  /// What robot `robot`'s latest state says of its outstanding assignment
+  /// `o`: only the assignment itself, or a later sequence number executed,
+  /// acknowledges it. One naming an earlier assignment (a state written
+  /// before the robot took this one) or a later one (never sent) is logged
+  /// and not taken.
+  void look_for_acknowledgement(int32_t robot, Outstanding& o) {
+    const auto* e = roster_.find(robot);
+    const auto verdict =
+        e ? dds::acknowledgement(e->status, o.assignment.sequence) : dds::Acknowledgement::None;
+    o.acknowledged = verdict == dds::Acknowledgement::Received;
+    if (verdict != dds::Acknowledgement::Stale && verdict != dds::Acknowledgement::Unknown) return;
+    if (o.ack_refused) return;
+    o.ack_refused = true;
+    if (stale_acks_++ < 20)
+      fmt::print(stderr,
+                 "termes coordinator: robot {}'s state says it is executing assignment {}, {} "
+                 "assignment {} it has outstanding; not taken as an acknowledgement\n",
+                 robot, e->status.executing,
+                 verdict == dds::Acknowledgement::Stale ? "an earlier one than" : "not the",
+                 o.assignment.sequence);
+  }
+
   void resend_overdue() {
     const auto now = Clock::now();
     for (auto& [robot, o] : outstanding_) {
       if (o.status || lost_.count(robot)) continue;
-      const auto wait = std::max<std::chrono::duration<double>>(kResendAfter, 2 * o.expected);
+      look_for_acknowledgement(robot, o);
+      const auto wait = o.acknowledged ? std::max<std::chrono::duration<double>>(
+                                             kResendAcknowledgedAfter, 2 * o.expected)
+                                       : kResendAfter;
       if (now - o.last_sent < wait) continue;
       if (o.sends == 1)
         fmt::print(stderr,
                    "termes coordinator: robot {} has not answered assignment {} (tick {}) after "
-                   "{:.1f} s; publishing it again\n",
+                   "{:.1f} s{}; publishing it again\n",
                    robot, o.assignment.sequence, o.assignment.tick,
-                   std::chrono::duration<double>(now - o.sent).count());
+                   std::chrono::duration<double>(now - o.sent).count(),
+                   o.acknowledged ? ", though it acknowledged it" : ", nor acknowledged it");
       if (!assignments_.write(o.sample))
         throw Stop{kExitInternal, fmt::format("Fast DDS refused assignment {} of robot {}",
                                               o.assignment.sequence, robot)};
@@ -871,14 +908,14 @@ class CoordinatorNode {
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
         "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
         "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f} refused_samples={} "
-        "undecodable_samples={} resent_assignments={}\n",
+        "undecodable_samples={} resent_assignments={} stale_acknowledgements={}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
         reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
         rtt_ms_.empty() ? 0.0 : 1e3 * cpu / static_cast<double>(rtt_ms_.size()),
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()),
-        refused_, dds::undecodable_samples().load(), resent_);
+        refused_, dds::undecodable_samples().load(), resent_, stale_acks_);
     std::fflush(stdout);
     return kExitBuilt;
   }
@@ -910,7 +947,8 @@ class CoordinatorNode {
   std::optional<dds::WorldSnapshot> world_;
   bool started_ = false;
   uint64_t rejected_at_start_ = 0;
-  int64_t resent_ = 0;  ///< assignments published again for want of an answer
+  int64_t resent_ = 0;       ///< assignments published again for want of an answer
+  uint64_t stale_acks_ = 0;  ///< stale or unknown acknowledgements refused
   uint64_t world_ops_at_start_ = 0;
   int64_t offset_ = 0;  ///< world tick = build tick + offset_
   int64_t give_up_ = 0;

@@ -316,7 +316,10 @@ class WorldNode {
                            !e         ? "never heard from"
                            : e->alive ? "alive"
                                       : "lost");
-      if (e) waits += fmt::format(", its state says it last executed {}", e->status.sequence);
+      if (e)
+        waits += fmt::format(", its state says it last executed {} and {}", e->status.sequence,
+                             e->status.executing ? fmt::format("has taken {}", e->status.executing)
+                                                 : std::string("has taken nothing since"));
       waits += ")";
     }
     fmt::print(stderr, "termes world: tick {} has waited {:.1f} s (over {:.1f} s is unusual){}\n",

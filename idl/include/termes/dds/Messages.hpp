@@ -24,9 +24,26 @@ struct RobotStatus {
   bool carrying = false;
   RobotHealth health = RobotHealth::Ok;
   int64_t stamp_ns = 0;  ///< the sender's clock, nanoseconds since the epoch
+  /// The assignment it has received and not finished yet (its
+  /// acknowledgement of it); 0 = none. Either 0 or above `sequence`.
+  uint64_t executing = 0;
 
   bool on_grid() const { return cell >= 0; }
 };
+
+/// What a robot's state says of its assignment `sequence`, which the
+/// coordinator has published and not had a result for.
+enum class Acknowledgement : uint8_t {
+  None,      ///< not received yet (or not said yet): it may have been lost
+  Received,  ///< it is executing it, or has executed it (the result is on its way)
+  Stale,     ///< it says it is executing an earlier assignment
+  Unknown,   ///< it says it is executing a later one, which was never sent
+};
+inline Acknowledgement acknowledgement(const RobotStatus& status, uint64_t sequence) {
+  if (status.sequence >= sequence || status.executing == sequence) return Acknowledgement::Received;
+  if (status.executing == 0) return Acknowledgement::None;
+  return status.executing < sequence ? Acknowledgement::Stale : Acknowledgement::Unknown;
+}
 
 /// One action handed to one robot (topic rt/termes/assignment): a schedule
 /// event with a per-robot sequence number, or a wait.
