@@ -527,6 +527,9 @@ int main(int argc, char** argv) {
                    "0 = none")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
+  simc->add_flag("--no-layers{false}", sim_args.options.coordinator.layered,
+                 "Ready tasks by critical-path urgency alone, not lowest adds and highest "
+                 "removes first");
   simc->add_option("-o,--output", sim_args.output,
                    "Write the termes-schedule/1 JSON here ('-' = stdout)");
   simc->add_option("--leave", sim_args.leave,

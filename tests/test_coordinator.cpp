@@ -44,6 +44,10 @@ TEST_P(RandomTeams, EveryScheduleIsLegalAndBuildsTheTarget) {
       opts.tasks.max_trips_per_task = grain;
       run_checked(plan, opts, "seed " + std::to_string(seed) + " grain " + std::to_string(grain));
     }
+    // Urgency alone, the order before layers, stays a supported choice.
+    sim::SimOptions urgency{.robots = robots};
+    urgency.coordinator.layered = false;
+    run_checked(plan, urgency, "seed " + std::to_string(seed) + " without layers");
   }
 }
 

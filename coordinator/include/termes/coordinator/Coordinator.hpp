@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <deque>
 #include <queue>
+#include <tuple>
 #include <vector>
 
 #include "termes/coordinator/Reservations.hpp"
@@ -19,6 +20,10 @@ struct CoordinatorOptions {
   /// Ready tasks, most urgent first, that a free robot tries before it
   /// takes the one whose trip ends first.
   int32_t candidates = 4;
+  /// Ready tasks go by layer before urgency: adds lowest first, removes
+  /// highest first, so the structure stays a staircase and trips stay
+  /// short; critical-path priority orders each layer. Off: urgency alone.
+  bool layered = true;
   /// Robots out on the grid that the trips of one tick may, in all, try as
   /// a convoy's leader (see Coordinator); 0 = no convoys. It bounds the
   /// cost of a tick in which many robots set out: 2 gains about 1 % more
@@ -157,7 +162,7 @@ class Coordinator {
   int64_t now_ = 0;
   std::vector<Robot> robots_;
   std::vector<TaskState> tasks_;
-  std::priority_queue<std::pair<int64_t, int32_t>> ready_;  // (priority, -task)
+  std::priority_queue<std::tuple<int32_t, int64_t, int32_t>> ready_;  // (layer, priority, -task)
   int64_t trips_planned_ = 0;
   std::vector<int64_t> action_tick_;
   CoordinatorStats stats_;
