@@ -266,6 +266,7 @@ struct SimArgs {
   int32_t robots = 1;
   std::string tree = std::string(planner::tree_name(planner::PlannerOptions{}.tree));
   std::string objective = "ops";
+  std::string order = "faster";
   std::string output;
   bool no_check = false;
   bool quiet = false;
@@ -308,6 +309,9 @@ int run_sim(SimArgs args, bool tree_given) {
     if (c.robot >= team)
       throw InputError("--leave", fmt::format("robot {} never exists (team of {})", c.robot, team));
   args.options.robots = args.robots;
+  args.options.order = args.order == "urgency"  ? sim::TaskOrder::Urgency
+                       : args.order == "layers" ? sim::TaskOrder::Layers
+                                                : sim::TaskOrder::Faster;
 
   Plan plan;
   std::vector<sim::TreeTrial> trials;
@@ -378,14 +382,15 @@ int run_sim(SimArgs args, bool tree_given) {
       out,
       fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
                   "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
-                  "reassignments={} resumptions={} quiet_waits={} convoys={} "
+                  "reassignments={} resumptions={} quiet_waits={} convoys={} order={} "
                   "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
                   res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
                   res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
                   ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
                   res.critical_path_ticks, res.stats.reassignments, res.resumptions,
-                  res.stats.quiet_waits, res.stats.convoys, res.mean_tick_seconds * 1e3,
-                  res.median_planning_tick_seconds * 1e3, checked),
+                  res.stats.quiet_waits, res.stats.convoys,
+                  res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
+                  res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
       args.json);
   return 0;
 }
@@ -527,9 +532,11 @@ int main(int argc, char** argv) {
                    "0 = none")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
-  simc->add_flag("--no-layers{false}", sim_args.options.coordinator.layered,
-                 "Ready tasks by critical-path urgency alone, not lowest adds and highest "
-                 "removes first");
+  simc->add_option("--order", sim_args.order,
+                   "Ready tasks by critical-path urgency, by layers (adds lowest first, removes "
+                   "highest first), or faster: simulate both, keep the shorter")
+      ->check(CLI::IsMember({"urgency", "layers", "faster"}))
+      ->capture_default_str();
   simc->add_option("-o,--output", sim_args.output,
                    "Write the termes-schedule/1 JSON here ('-' = stdout)");
   simc->add_option("--leave", sim_args.leave,

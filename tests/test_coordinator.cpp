@@ -40,14 +40,13 @@ TEST_P(RandomTeams, EveryScheduleIsLegalAndBuildsTheTarget) {
     const HeightMap input = random_structure(6, 6, 4, 0.1 * double(seed % 8), seed);
     const Plan plan = planner::make_plan(input);
     for (int32_t grain : {1, 4}) {
-      sim::SimOptions opts{.robots = robots};
+      sim::SimOptions opts{.robots = robots, .order = sim::TaskOrder::Urgency};
       opts.tasks.max_trips_per_task = grain;
       run_checked(plan, opts, "seed " + std::to_string(seed) + " grain " + std::to_string(grain));
     }
-    // Urgency alone, the order before layers, stays a supported choice.
-    sim::SimOptions urgency{.robots = robots};
-    urgency.coordinator.layered = false;
-    run_checked(plan, urgency, "seed " + std::to_string(seed) + " without layers");
+    // Whichever order TaskOrder::Faster keeps, its schedule must be legal.
+    run_checked(plan, {.robots = robots, .order = sim::TaskOrder::Layers},
+                "seed " + std::to_string(seed) + " in layers");
   }
 }
 

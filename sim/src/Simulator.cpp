@@ -16,7 +16,8 @@ double median(std::vector<double> v) {
 }
 }  // namespace
 
-SimResult simulate(const Plan& plan, const SimOptions& options) {
+namespace {
+SimResult simulate_once(const Plan& plan, const SimOptions& options) {
   coordinator::Build build(plan, {.tasks = options.tasks, .coordinator = options.coordinator});
   int32_t next_id = 0;
   std::vector<int32_t> where;  // per robot: its cell, kNobody in the reservoir, -2 = gone
@@ -103,7 +104,23 @@ SimResult simulate(const Plan& plan, const SimOptions& options) {
     res.median_tick_seconds = median(tick_seconds);
     res.median_planning_tick_seconds = median(planning_seconds);
   }
+  res.order = options.coordinator.layered ? TaskOrder::Layers : TaskOrder::Urgency;
   return res;
+}
+}  // namespace
+
+SimResult simulate(const Plan& plan, const SimOptions& options) {
+  SimOptions urgency = options, layers = options;
+  urgency.coordinator.layered = false;
+  layers.coordinator.layered = true;
+  switch (options.order) {
+    case TaskOrder::Urgency: return simulate_once(plan, urgency);
+    case TaskOrder::Layers: return simulate_once(plan, layers);
+    case TaskOrder::Faster: break;
+  }
+  SimResult a = simulate_once(plan, urgency);
+  SimResult b = simulate_once(plan, layers);
+  return b.schedule.makespan < a.schedule.makespan ? b : a;
 }
 
 }  // namespace termes::sim

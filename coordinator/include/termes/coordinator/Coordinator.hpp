@@ -23,7 +23,8 @@ struct CoordinatorOptions {
   /// Ready tasks go by layer before urgency: adds lowest first, removes
   /// highest first, so the structure stays a staircase and trips stay
   /// short; critical-path priority orders each layer. Off: urgency alone.
-  bool layered = true;
+  /// Neither wins everywhere (sim::TaskOrder measures both).
+  bool layered = false;
   /// Robots out on the grid that the trips of one tick may, in all, try as
   /// a convoy's leader (see Coordinator); 0 = no convoys. It bounds the
   /// cost of a tick in which many robots set out: 2 gains about 1 % more

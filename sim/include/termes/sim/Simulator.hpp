@@ -21,10 +21,22 @@ struct TeamChange {
   int32_t robot = -1;
 };
 
+/// The order in which free robots take ready tasks.
+enum class TaskOrder {
+  Urgency,  ///< critical-path priority alone
+  Layers,   ///< adds lowest first and removes highest first, then urgency
+  Faster,   ///< simulate both and keep the shorter schedule (urgency on ties)
+};
+
 /// What to simulate.
 struct SimOptions {
   int32_t robots = 1;
   planner::TaskGraphOptions tasks;
+  /// Overrides coordinator.layered. Layers keep Giza's rmst trips short
+  /// (one robot 6343 -> 5810 ticks) but cost up to 22 % where the critical
+  /// path matters more (Eiffel, row-by-row tree, 3 robots), so by default
+  /// both are simulated.
+  TaskOrder order = TaskOrder::Faster;
   coordinator::CoordinatorOptions coordinator;
   std::vector<TeamChange> changes;  ///< applied before their tick
 };
@@ -40,7 +52,8 @@ struct SimResult {
   int64_t plan_ticks = 0;  ///< one robot walking the plan's own routes, trip after trip
   int64_t critical_path_ticks = 0;
   coordinator::CoordinatorStats stats;
-  int64_t resumptions = 0;  ///< coordinator restarts the build resumed from
+  int64_t resumptions = 0;               ///< coordinator restarts the build resumed from
+  TaskOrder order = TaskOrder::Urgency;  ///< the order this schedule was made with
   /// Coordinator time per tick: over every tick, and over the ticks in
   /// which it planned at least one trip (the others cost next to nothing).
   double median_tick_seconds = 0;
