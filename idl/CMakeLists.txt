@@ -10,7 +10,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(TERMES_MSGS ActionResult Assignment BuildProgress RobotState WorldState)
+set(TERMES_MSGS ActionResult Assignment BuildProgress CoordinatorPresence RobotState WorldState)
 set(msgs_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(msgs_dir ${msgs_root}/termes/msg)
 file(MAKE_DIRECTORY ${msgs_dir})  # fastddsgen refuses an output directory that does not exist

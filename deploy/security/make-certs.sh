@@ -136,7 +136,8 @@ sub_all="        <subscribe><topics><topic>rt/termes/*</topic></topics>$any</sub
 
 identity world "        <publish><topics>$(topics world_state)</topics>$any</publish>" "$sub_all"
 identity coordinator \
-  "        <publish><topics>$(topics assignment build_progress)</topics>$any</publish>" "$sub_all"
+  "        <publish><topics>$(topics assignment build_progress coordinator_presence)</topics>$any</publish>" \
+  "$sub_all"
 # A dashboard (termes launch's progress line): reads progress and the world, writes nothing.
 identity observer "" \
   "        <subscribe><topics>$(topics build_progress world_state)</topics>$any</subscribe>"

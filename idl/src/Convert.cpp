@@ -426,4 +426,45 @@ Decoded<BuildProgress> from_wire(const wire::BuildProgress_& m) {
                        m.robots_active(),  m.reassignments(),   m.finished()};
 }
 
+// ---- CoordinatorPresence_ ----
+
+wire::CoordinatorPresence_ to_wire(const CoordinatorPresence& p) {
+  wire::CoordinatorPresence_ m;
+  m.instance(p.instance);
+  m.started_ns(p.started_ns);
+  m.assigning(p.assigning);
+  m.coordinator_id(p.coordinator);
+  m.pid(p.pid);
+  m.host(p.host.substr(0, CoordinatorPresence::kMaxHostName));
+  return m;
+}
+
+Decoded<CoordinatorPresence> from_wire(const wire::CoordinatorPresence_& m) {
+  constexpr std::string_view type = "CoordinatorPresence_";
+  if (m.instance() == 0) return refuse<CoordinatorPresence>(type, "instance 0; it is never 0");
+  if (m.started_ns() < 0) {
+    return refuse<CoordinatorPresence>(type,
+                                       fmt::format("started_ns {} is negative", m.started_ns()));
+  }
+  if (m.coordinator_id() < 0) {
+    return refuse<CoordinatorPresence>(
+        type, fmt::format("coordinator_id {} is negative", m.coordinator_id()));
+  }
+  if (m.pid() < 0)
+    return refuse<CoordinatorPresence>(type, fmt::format("pid {} is negative", m.pid()));
+  if (m.host().size() > CoordinatorPresence::kMaxHostName) {
+    return refuse<CoordinatorPresence>(
+        type, fmt::format("host is {} characters long, over {}", m.host().size(),
+                          CoordinatorPresence::kMaxHostName));
+  }
+  if (m.host().find_first_of(std::string_view("\0\n\r", 3)) != std::string::npos)
+    return refuse<CoordinatorPresence>(type, "host holds a NUL or a line break");
+  return CoordinatorPresence{.instance = m.instance(),
+                             .started_ns = m.started_ns(),
+                             .assigning = m.assigning(),
+                             .coordinator = m.coordinator_id(),
+                             .pid = m.pid(),
+                             .host = m.host()};
+}
+
 }  // namespace termes::dds

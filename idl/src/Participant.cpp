@@ -109,7 +109,6 @@ using eprosima::fastrtps::rtps::Locator_t;
 /// announcements it sends to the ones inside it.
 constexpr uint32_t kLoopbackPeerRange = 32;
 
-
 template <class PubSubType>
 void register_type(fdds::DomainParticipant& participant, Topic topic) {
   fdds::TypeSupport type(new PubSubType());
@@ -212,6 +211,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     register_type<ActionResultType>(*participant_, Topic::ActionResult);
     register_type<WorldStateType>(*participant_, Topic::WorldState);
     register_type<BuildProgressType>(*participant_, Topic::BuildProgress);
+    register_type<CoordinatorPresenceType>(*participant_, Topic::CoordinatorPresence);
     for (Topic t : kTopics) {
       topics_[static_cast<size_t>(t)] = participant_->create_topic(
           std::string(topic_name(t)), std::string(type_name(t)), fdds::TOPIC_QOS_DEFAULT);

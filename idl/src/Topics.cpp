@@ -23,6 +23,7 @@ TopicQos qos_of(Topic topic) {
     case Topic::ActionResult: return {.transient_local = false, .depth = kResultDepth};
     case Topic::WorldState: return {.max_instances = kMaxBuildInstances};
     case Topic::BuildProgress: return {.max_instances = kMaxBuildInstances};
+    case Topic::CoordinatorPresence: return {.max_instances = kMaxBuildInstances};
   }
   return {};
 }
@@ -60,6 +61,7 @@ std::string_view topic_name(Topic topic) {
     case Topic::ActionResult: return "rt/termes/action_result";
     case Topic::WorldState: return "rt/termes/world_state";
     case Topic::BuildProgress: return "rt/termes/build_progress";
+    case Topic::CoordinatorPresence: return "rt/termes/coordinator_presence";
   }
   return "";
 }
@@ -71,6 +73,7 @@ std::string_view type_name(Topic topic) {
     case Topic::ActionResult: return "termes::msg::dds_::ActionResult_";
     case Topic::WorldState: return "termes::msg::dds_::WorldState_";
     case Topic::BuildProgress: return "termes::msg::dds_::BuildProgress_";
+    case Topic::CoordinatorPresence: return "termes::msg::dds_::CoordinatorPresence_";
   }
   return "";
 }

@@ -381,6 +381,61 @@ TEST(DdsConvert, BuildProgressRefusesInconsistentCounts) {
   expect_refused(from_wire(m), "coordinator_id -1 is negative");
 }
 
+TEST(DdsConvert, CoordinatorPresenceRoundTripAndRefusals) {
+  const CoordinatorPresence p{.instance = 0x1234'5678'9abc'def0,
+                              .started_ns = 1'700'000'000'000'000'000,
+                              .assigning = true,
+                              .coordinator = 3,
+                              .pid = 4242,
+                              .host = "builder-1"};
+  const auto back = from_wire(to_wire(p));
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->instance, p.instance);
+  EXPECT_EQ(back->started_ns, p.started_ns);
+  EXPECT_TRUE(back->assigning);
+  EXPECT_EQ(back->coordinator, 3);
+  EXPECT_EQ(back->pid, 4242);
+  EXPECT_EQ(back->host, "builder-1");
+
+  auto m = to_wire(p);
+  m.instance(0);
+  expect_refused(from_wire(m), "CoordinatorPresence_: instance 0");
+  m = to_wire(p);
+  m.started_ns(-1);
+  expect_refused(from_wire(m), "started_ns -1 is negative");
+  m = to_wire(p);
+  m.pid(-2);
+  expect_refused(from_wire(m), "pid -2 is negative");
+  m = to_wire(p);
+  m.coordinator_id(-3);
+  expect_refused(from_wire(m), "coordinator_id -3 is negative");
+  m = to_wire(p);
+  m.host(std::string(300, 'h'));
+  expect_refused(from_wire(m), "host is 300 characters long, over 255");
+  m.host(std::string("a\nb"));
+  expect_refused(from_wire(m), "host holds a NUL or a line break");
+}
+
+// Of two coordinators, exactly one keeps the domain: one assigning over
+// one that is not, whatever the clocks; else the first started; on a tie,
+// the lower instance id.
+TEST(DdsConvert, OneOfTwoCoordinatorsOutranksTheOther) {
+  CoordinatorPresence first{.instance = 9, .started_ns = 100};
+  CoordinatorPresence later{.instance = 2, .started_ns = 200};
+  EXPECT_TRUE(outranks(first, later));
+  EXPECT_FALSE(outranks(later, first));
+  later.assigning = true;
+  EXPECT_TRUE(outranks(later, first));
+  EXPECT_FALSE(outranks(first, later));
+  first.assigning = true;  // both assigning (a partition healed): the first started
+  EXPECT_TRUE(outranks(first, later));
+  EXPECT_FALSE(outranks(later, first));
+  later.started_ns = first.started_ns;  // a tie on the clock
+  EXPECT_TRUE(outranks(later, first));
+  EXPECT_FALSE(outranks(first, later));
+  EXPECT_FALSE(outranks(first, first));
+}
+
 TEST(DdsConvert, ValueOfAFailureIsABug) {
   const auto d = Decoded<int>::failure("X_: broken");
   EXPECT_FALSE(d);

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -245,6 +246,95 @@ TEST(Fleet, LateAgentsGetWork) {
   }
 }
 
+/// Every writer of assignments on a fleet's domain and partition, by GUID,
+/// as a peer sees them: a second coordinator that published even one
+/// assignment (transient local, reliable) shows up here.
+class AssignmentWriters {
+ public:
+  explicit AssignmentWriters(uint32_t offset)
+      : participant_(loopback(offset, "assignment watcher")),
+        reader_(participant_.reader<wire::Assignment_>()) {}
+  size_t count() {
+    for (const auto& t : reader_.take_with_info())
+      if (t.valid()) writers_.insert(writer_key(t.info.publication_handle));
+    return writers_.size();
+  }
+
+ private:
+  Participant participant_;
+  Reader<wire::Assignment_> reader_;
+  std::set<WriterKey> writers_;
+};
+
+// One coordinator per domain: a second one started while the first
+// builds sees its presence and refuses to run (exit status 2, a clear
+// message) before it publishes anything; and one started the moment the
+// first is killed is not taken in by the dead one (its presence died with
+// it), so it resumes the build.
+TEST(Fleet, ASecondCoordinatorRefusesToRunAndARestartedOneDoesNot) {
+  const std::string input = kData + "/taj_mahal.txt";
+  const Expected want = expected(input);
+  Fleet fleet("two-coordinators", 25, input);
+  AssignmentWriters writers(25);
+  NodeProcess& world = fleet.world();
+  for (int32_t k = 0; k < 2; ++k) fleet.agent(4 * k, 4, 0.0005);
+  NodeProcess& first = fleet.coordinator("coordinator1");
+  ASSERT_TRUE(fleet.wait_for_tick(60)) << first.err();
+
+  const auto started = std::chrono::steady_clock::now();
+  NodeProcess& second = fleet.coordinator("coordinator2");
+  ASSERT_EQ(second.wait_for(20s), 2) << second.err();
+  std::printf("second_coordinator: refused after %.2f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  EXPECT_NE(second.err().find("another coordinator is running on domain"), std::string::npos)
+      << second.err();
+  EXPECT_NE(second.err().find("and assigning); two would hand the same robots conflicting"),
+            std::string::npos)
+      << second.err();
+  EXPECT_EQ(second.out(), "") << "a refusing coordinator prints no summary";
+  EXPECT_TRUE(first.running()) << first.err();
+  // (The first says the second must refuse only if the second's presence
+  // reached it before the second left: not asserted.)
+  ASSERT_TRUE(eventually([&] { return writers.count() >= 1; }));
+  EXPECT_EQ(writers.count(), 1u) << "the second coordinator published assignments";
+
+  // Killed mid-build and replaced at once, well inside the 1 s discovery
+  // lease: the replacement must not take the dead one for a rival.
+  ASSERT_TRUE(fleet.wait_for_tick(150)) << first.err();
+  first.signal(SIGKILL);
+  ASSERT_TRUE(first.wait_for(10s));
+  NodeProcess& third = fleet.coordinator("coordinator3");
+  ASSERT_EQ(third.wait_for(100s), 0) << third.err();
+  EXPECT_EQ(third.err().find("another coordinator"), std::string::npos) << third.err();
+  EXPECT_NE(third.err().find("resuming at world tick"), std::string::npos) << third.err();
+  EXPECT_EQ(writers.count(), 2u) << "the first and the third coordinator, no other";
+  expect_built(fleet, world, want, true);
+}
+
+// Two coordinators started together: exactly one refuses, before either
+// publishes an assignment, and the other builds.
+TEST(Fleet, OfTwoCoordinatorsStartedTogetherExactlyOneRuns) {
+  const std::string input = kData + "/stepped_pyramid.txt";
+  const Expected want = expected(input);
+  Fleet fleet("twin-coordinators", 26, input);
+  AssignmentWriters writers(26);
+  NodeProcess& world = fleet.world();
+  fleet.agent(0, 2, 0.002);
+  NodeProcess& a = fleet.coordinator("coordinator_a");
+  NodeProcess& b = fleet.coordinator("coordinator_b");
+  ASSERT_TRUE(eventually([&] { return !a.running() || !b.running(); }, 30s)) << a.err() << b.err();
+  const bool a_refused = !a.running();
+  NodeProcess& loser = a_refused ? a : b;
+  NodeProcess& winner = a_refused ? b : a;
+  ASSERT_EQ(loser.wait_for(1s), 2) << loser.err();
+  EXPECT_NE(loser.err().find("another coordinator is running on domain"), std::string::npos)
+      << loser.err();
+  ASSERT_EQ(winner.wait_for(100s), 0) << winner.err();
+  EXPECT_EQ(writers.count(), 1u) << "both coordinators published assignments";
+  EXPECT_EQ(summary_value(winner.out(), "operations"), std::to_string(want.operations));
+  expect_built(fleet, world, want, true);
+}
+
 /// A type support that puts whatever bytes it is given on the wire under a
 /// fleet type's name: a peer with a broken or hostile serializer.
 class RawBytesType : public fdds::TopicDataType {
@@ -330,12 +420,17 @@ TEST(Fleet, HostileSamplesAreRefusedAndTheBuildGoesOn) {
   RobotStatus wrapping;
   wrapping.robot = 7;
   wrapping.sequence = UINT64_MAX;
+  RobotStatus bad_ack;  // acknowledges an assignment at or below the last it executed
+  bad_ack.robot = 7;
+  bad_ack.sequence = 5;
+  bad_ack.executing = 5;
   int32_t rounds = 0;
   while (coordinator.running() && rounds < 2000) {
     junk_results.write({0x00, 0x01, 0x01, 0x00, 0x00});  // bad encapsulation
     junk_states.write({0x00, 0x01, 0x00, 0x00, 0x07});   // CDR header, no fields
     results.write(to_wire(never_sent, grid));
     states.write(to_wire(wrapping, grid));
+    states.write(to_wire(bad_ack, grid));
     ++rounds;
     std::this_thread::sleep_for(20ms);
   }
@@ -348,6 +443,8 @@ TEST(Fleet, HostileSamplesAreRefusedAndTheBuildGoesOn) {
   EXPECT_NE(err.find("answers sequence 999999, which is not the assignment"), std::string::npos)
       << err;
   EXPECT_NE(err.find("sequence_number 18446744073709551615 is above the limit"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("executing_sequence 5 is not above sequence_number 5"), std::string::npos)
       << err;
   EXPECT_EQ(summary_value(out, "operations"), std::to_string(want.operations));
   expect_built(fleet, world, want, true);

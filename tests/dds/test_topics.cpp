@@ -27,6 +27,8 @@ TEST(DdsTopics, GeneratedTypesAreKeyedAndNamedLikeRos2) {
   expect_generated<wire::ActionResult_PubSubType, wire::ActionResult_>(Topic::ActionResult);
   expect_generated<wire::WorldState_PubSubType, wire::WorldState_>(Topic::WorldState);
   expect_generated<wire::BuildProgress_PubSubType, wire::BuildProgress_>(Topic::BuildProgress);
+  expect_generated<wire::CoordinatorPresence_PubSubType, wire::CoordinatorPresence_>(
+      Topic::CoordinatorPresence);
 }
 
 TEST(DdsTopics, NamesAreDistinctAndRos2Prefixed) {
@@ -40,10 +42,12 @@ TEST(DdsTopics, NamesAreDistinctAndRos2Prefixed) {
   }
   EXPECT_EQ(names.size(), kTopics.size());
   EXPECT_EQ(topic_name(Topic::RobotState), "rt/termes/robot_state");
+  EXPECT_EQ(topic_name(Topic::CoordinatorPresence), "rt/termes/coordinator_presence");
 }
 
 TEST(DdsTopics, QosIsAsDocumented) {
-  for (Topic t : {Topic::Assignment, Topic::WorldState, Topic::BuildProgress}) {
+  for (Topic t :
+       {Topic::Assignment, Topic::WorldState, Topic::BuildProgress, Topic::CoordinatorPresence}) {
     const auto w = writer_qos(t);
     const auto r = reader_qos(t);
     EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS) << topic_name(t);

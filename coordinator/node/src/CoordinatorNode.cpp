@@ -2,15 +2,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <set>
 #include <vector>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -134,12 +137,23 @@ class CoordinatorNode {
         world_events_(wakeup_),
         result_events_(wakeup_),
         state_events_(wakeup_),
+        presence_events_(wakeup_),
         roster_("coordinator", options.silence),
         assignments_(participant_.writer<wire::Assignment_>()),
         progress_(participant_.writer<wire::BuildProgress_>()),
+        presence_(participant_.writer<wire::CoordinatorPresence_>()),
         worlds_(participant_.reader<wire::WorldState_>(&world_events_)),
         results_(participant_.reader<wire::ActionResult_>(&result_events_)),
-        states_(participant_.reader<wire::RobotState_>(&state_events_)) {}
+        states_(participant_.reader<wire::RobotState_>(&state_events_)),
+        presences_(participant_.reader<wire::CoordinatorPresence_>(&presence_events_)),
+        created_(Clock::now()) {
+    me_.instance = draw_instance();
+    me_.started_ns = dds::wall_ns();
+    me_.coordinator = options.coordinator_id;
+    me_.pid = static_cast<int32_t>(::getpid());
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) == 0) me_.host = host;
+  }
   ~CoordinatorNode() { participant_.close(); }  // before the listener members die
   CoordinatorNode(const CoordinatorNode&) = delete;
   CoordinatorNode& operator=(const CoordinatorNode&) = delete;
@@ -150,6 +164,10 @@ class CoordinatorNode {
     start_wall_ = Clock::now();
     fmt::print(stderr, "termes coordinator: {} operations on a {}x{} workspace, domain {}\n",
                plan_operations_, target_.rows(), target_.cols(), options_.node.domain);
+    // Here, for any coordinator that starts later (and to learn of one
+    // that runs already: pump() refuses to go on if it outranks this one).
+    if (!presence_.write(dds::to_wire(me_)))
+      throw Stop{kExitInternal, "Fast DDS refused the coordinator's presence"};
     open_dashboard();
     start();
     give_up_ = build_->now() + max_ticks();
@@ -201,6 +219,7 @@ class CoordinatorNode {
                  fmt::format("out of time (--max-seconds {}) before the build was done",
                              options_.node.max_seconds)};
     wakeup_.wait_for(wait);
+    take_presences();
     for (const auto& m : worlds_.take()) {
       auto d = dds::from_wire(m);
       if (!d) {
@@ -262,6 +281,67 @@ class CoordinatorNode {
           std::chrono::duration<double, std::milli>(Clock::now() - it->second.sent).count());
     }
     push_dashboard(dashboard_dirty_.exchange(false));
+  }
+
+  // ---- one coordinator per domain ----
+
+  static uint64_t draw_instance() {
+    std::random_device device;
+    std::mt19937_64 bits((uint64_t{device()} << 32) ^ device() ^
+                         static_cast<uint64_t>(dds::wall_ns()) ^
+                         (static_cast<uint64_t>(::getpid()) << 17));
+    uint64_t id = 0;
+    while (id == 0) id = bits();
+    return id;
+  }
+
+  /// Takes the other coordinators' presence samples, forgets those whose
+  /// writer is gone, and refuses to go on (exit status 2) if one of them
+  /// outranks this one (dds::outranks: one assigning already, or else the
+  /// first to start). A coordinator that died is never heard: its sample
+  /// went with its writer.
+  void take_presences() {
+    for (const auto& t : presences_.take_with_info()) {
+      const dds::WriterKey key = dds::writer_key(t.info.instance_handle);
+      if (!t.valid() || t.info.instance_state != dds::fdds::ALIVE_INSTANCE_STATE) {
+        if (const auto it = rivals_.find(key); it != rivals_.end()) {
+          fmt::print(stderr, "termes coordinator: the other coordinator (pid {} on {}) is gone\n",
+                     it->second.pid, it->second.host);
+          rivals_.erase(it);
+        }
+        continue;
+      }
+      const auto d = dds::from_wire(t.sample);
+      if (!d) {
+        refused(d.error());
+        continue;
+      }
+      if (d->instance == me_.instance) continue;  // its own
+      rivals_[key] = *d;
+    }
+    for (const auto& [key, rival] : rivals_) {
+      const double apart = 1e-9 * static_cast<double>(me_.started_ns - rival.started_ns);
+      if (dds::outranks(rival, me_)) {
+        throw Stop{
+            kExitBadInput,
+            fmt::format(
+                "another coordinator is running on domain {}{} (pid {} on {}, started {:.1f} "
+                "s {} this one{}); two would hand the same robots conflicting "
+                "assignments, so this one refuses to run. Stop that one first, or give "
+                "this one another --domain or --partition",
+                options_.node.domain,
+                options_.node.partition.empty()
+                    ? std::string()
+                    : fmt::format(", partition \"{}\"", options_.node.partition),
+                rival.pid, rival.host.empty() ? "an unnamed host" : rival.host, std::abs(apart),
+                apart >= 0 ? "before" : "after", rival.assigning ? ", and assigning" : "")};
+      }
+      if (told_rivals_.insert(rival.instance).second)
+        fmt::print(stderr,
+                   "termes coordinator: another coordinator (pid {} on {}) has started on domain "
+                   "{} {:.1f} s after this one; it must refuse to run\n",
+                   rival.pid, rival.host, options_.node.domain, -apart);
+    }
   }
 
   // ---- start ----
@@ -330,6 +410,9 @@ class CoordinatorNode {
     }
     joiners_.clear();
     offset_ = world_->tick - build_->now();
+    // Nothing of the build is published before any other coordinator on
+    // the domain has had the time to be heard.
+    while (Clock::now() < created_ + dds::kCoordinatorDiscovery) pump();
     started_ = true;
     index_plan();
     publish_progress();
@@ -436,6 +519,13 @@ class CoordinatorNode {
     const int64_t build_tick = events.front().tick;
     const int64_t tick = build_tick + offset_;
     const auto n = static_cast<int32_t>(events.size());
+    if (!me_.assigning) {
+      // From now on this coordinator keeps the domain against any that
+      // comes later, whatever its clock says.
+      me_.assigning = true;
+      if (!presence_.write(dds::to_wire(me_)))
+        throw Stop{kExitInternal, "Fast DDS refused the coordinator's presence"};
+    }
     double seconds = 0;
     for (const ScheduleEvent& e : publication_order(events)) {
       const uint64_t seq = ++seq_[e.robot];
@@ -935,12 +1025,19 @@ class CoordinatorNode {
   dds::ReaderEvents world_events_;
   dds::ReaderEvents result_events_;
   dds::ReaderEvents state_events_;
+  dds::ReaderEvents presence_events_;
   dds::RobotRoster roster_;
   dds::Writer<wire::Assignment_> assignments_;
   dds::Writer<wire::BuildProgress_> progress_;
+  dds::Writer<wire::CoordinatorPresence_> presence_;
   dds::Reader<wire::WorldState_> worlds_;
   dds::Reader<wire::ActionResult_> results_;
   dds::Reader<wire::RobotState_> states_;
+  dds::Reader<wire::CoordinatorPresence_> presences_;
+  Clock::time_point created_;    ///< when the participant was made
+  dds::CoordinatorPresence me_;  ///< this coordinator's presence, as published
+  std::map<dds::WriterKey, dds::CoordinatorPresence> rivals_;  ///< by instance handle
+  std::set<uint64_t> told_rivals_;  ///< rivals this one has said it outranks
 
   std::optional<dds::RunBound> bound_;
   Clock::time_point start_wall_;

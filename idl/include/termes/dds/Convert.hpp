@@ -9,6 +9,7 @@
 #include "termes/msg/ActionResult.h"
 #include "termes/msg/Assignment.h"
 #include "termes/msg/BuildProgress.h"
+#include "termes/msg/CoordinatorPresence.h"
 #include "termes/msg/RobotState.h"
 #include "termes/msg/WorldState.h"
 
@@ -68,5 +69,9 @@ Decoded<WorldSnapshot> from_wire(const wire::WorldState_& sample);
 /// Build progress.
 wire::BuildProgress_ to_wire(const BuildProgress& progress);
 Decoded<BuildProgress> from_wire(const wire::BuildProgress_& sample);
+
+/// Coordinator presence.
+wire::CoordinatorPresence_ to_wire(const CoordinatorPresence& presence);
+Decoded<CoordinatorPresence> from_wire(const wire::CoordinatorPresence_& sample);
 
 }  // namespace termes::dds

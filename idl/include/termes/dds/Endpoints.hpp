@@ -18,6 +18,7 @@
 #include "termes/msg/ActionResultPubSubTypes.h"
 #include "termes/msg/AssignmentPubSubTypes.h"
 #include "termes/msg/BuildProgressPubSubTypes.h"
+#include "termes/msg/CoordinatorPresencePubSubTypes.h"
 #include "termes/msg/RobotStatePubSubTypes.h"
 #include "termes/msg/WorldStatePubSubTypes.h"
 
@@ -48,6 +49,10 @@ struct TopicOf<wire::WorldState_> {
 template <>
 struct TopicOf<wire::BuildProgress_> {
   static constexpr Topic value = Topic::BuildProgress;
+};
+template <>
+struct TopicOf<wire::CoordinatorPresence_> {
+  static constexpr Topic value = Topic::CoordinatorPresence;
 };
 
 /// On a secure fleet, the robots each remote writer of robot state and

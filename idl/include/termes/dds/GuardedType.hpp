@@ -10,17 +10,20 @@
 #include "termes/msg/ActionResultPubSubTypes.h"
 #include "termes/msg/AssignmentPubSubTypes.h"
 #include "termes/msg/BuildProgressPubSubTypes.h"
+#include "termes/msg/CoordinatorPresencePubSubTypes.h"
 #include "termes/msg/RobotStatePubSubTypes.h"
 #include "termes/msg/WorldStatePubSubTypes.h"
 
 namespace termes::dds {
 
-/// Sets a sample's key to -1, which every from_wire refuses.
+/// Sets a sample's key to -1 (a presence's to 0), which every from_wire
+/// refuses.
 inline void poison(termes::msg::dds_::RobotState_& m) { m.robot_id(-1); }
 inline void poison(termes::msg::dds_::Assignment_& m) { m.robot_id(-1); }
 inline void poison(termes::msg::dds_::ActionResult_& m) { m.robot_id(-1); }
 inline void poison(termes::msg::dds_::WorldState_& m) { m.world_id(-1); }
 inline void poison(termes::msg::dds_::BuildProgress_& m) { m.coordinator_id(-1); }
+inline void poison(termes::msg::dds_::CoordinatorPresence_& m) { m.instance(0); }
 
 /// Payloads that failed to deserialize in this process, over every type.
 inline std::atomic<uint64_t>& undecodable_samples() {
@@ -63,5 +66,7 @@ using WorldStateType =
     GuardedType<termes::msg::dds_::WorldState_PubSubType, termes::msg::dds_::WorldState_>;
 using BuildProgressType =
     GuardedType<termes::msg::dds_::BuildProgress_PubSubType, termes::msg::dds_::BuildProgress_>;
+using CoordinatorPresenceType = GuardedType<termes::msg::dds_::CoordinatorPresence_PubSubType,
+                                            termes::msg::dds_::CoordinatorPresence_>;
 
 }  // namespace termes::dds

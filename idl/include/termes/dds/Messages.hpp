@@ -1,6 +1,8 @@
 #pragma once
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "termes/core/HeightMap.hpp"
@@ -119,5 +121,27 @@ struct BuildProgress {
   int64_t reassignments = 0;
   bool finished = false;
 };
+
+/// A coordinator that is there (topic rt/termes/coordinator_presence).
+struct CoordinatorPresence {
+  uint64_t instance = 1;   ///< random, once per process; never 0
+  int64_t started_ns = 0;  ///< its start, on its clock, ns since the epoch
+  bool assigning = false;  ///< it has published an assignment
+  int32_t coordinator = 0;
+  int32_t pid = 0;
+  std::string host;  ///< at most kMaxHostName characters
+
+  static constexpr size_t kMaxHostName = 255;
+};
+
+/// Whether coordinator `a` keeps the domain over `b` when both are there:
+/// one that is assigning over one that is not (a coordinator at work is
+/// never displaced by a newcomer, whatever the clocks say); else the one
+/// that started first; on a tie, the lower instance id. Exactly one of two
+/// different coordinators outranks the other.
+inline bool outranks(const CoordinatorPresence& a, const CoordinatorPresence& b) {
+  if (a.assigning != b.assigning) return a.assigning;
+  return std::tie(a.started_ns, a.instance) < std::tie(b.started_ns, b.instance);
+}
 
 }  // namespace termes::dds

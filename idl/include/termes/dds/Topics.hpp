@@ -16,11 +16,18 @@ namespace termes::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 /// The fleet's topics.
-enum class Topic : uint8_t { RobotState, Assignment, ActionResult, WorldState, BuildProgress };
+enum class Topic : uint8_t {
+  RobotState,
+  Assignment,
+  ActionResult,
+  WorldState,
+  BuildProgress,
+  CoordinatorPresence,
+};
 
-inline constexpr std::array<Topic, 5> kTopics = {Topic::RobotState, Topic::Assignment,
-                                                 Topic::ActionResult, Topic::WorldState,
-                                                 Topic::BuildProgress};
+inline constexpr std::array<Topic, 6> kTopics = {Topic::RobotState,    Topic::Assignment,
+                                                 Topic::ActionResult,  Topic::WorldState,
+                                                 Topic::BuildProgress, Topic::CoordinatorPresence};
 
 /// The DDS topic name: "rt/" (the ROS 2 prefix for topics) + "termes/" + the
 /// message in snake case, e.g. "rt/termes/robot_state".
@@ -57,6 +64,14 @@ inline constexpr std::chrono::milliseconds kParticipantLease{1000};
 /// waits for its repair.
 inline constexpr std::chrono::milliseconds kReliableHeartbeat{100};
 
+/// How long a coordinator listens for another one's presence (and for its
+/// own to be heard) before it publishes anything of a build: discovery and
+/// the transient-local presence sample take well under this on one host
+/// or a LAN (tests/dds: the second coordinator hears the first within
+/// ~0.1 s). A coordinator that died is never heard: its sample dies with
+/// its writer, whatever the discovery lease.
+inline constexpr std::chrono::milliseconds kCoordinatorDiscovery{1000};
+
 /// DataWriter QoS of `topic`:
 /// - Assignment: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per robot. The
 ///   coordinator has at most one outstanding assignment per robot (it sends
@@ -78,6 +93,13 @@ inline constexpr std::chrono::milliseconds kReliableHeartbeat{100};
 ///   last assignment it executed), so old results are not replayed to it.
 /// - BuildProgress: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per coordinator,
 ///   so a dashboard that starts late shows the current progress at once.
+/// - CoordinatorPresence: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per
+///   coordinator process (keyed by a random instance id), so a coordinator
+///   that starts later is handed every live one's presence on matching; a
+///   dead one's sample is gone with its writer (instance NOT_ALIVE_NO_WRITERS
+///   once its participant's lease ends). Ownership stays SHARED: EXCLUSIVE
+///   would make readers ignore the weaker coordinator's assignments, but not
+///   stop it, and a dead owner would hold the topic until its lease ends.
 /// Reliable writers heartbeat every kReliableHeartbeat.
 /// Every keyed topic raises max_instances (see kMaxRobotInstances) and keeps
 /// max_samples = max_instances * max_samples_per_instance, as Fast DDS

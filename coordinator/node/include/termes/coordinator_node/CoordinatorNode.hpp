@@ -51,7 +51,12 @@ struct CoordinatorNodeOptions {
 /// With `http`, it also serves the live dashboard, where a client with the
 /// token can pause the issuing of new ticks (the tick in flight completes;
 /// robots wait in place) and resume it.
-/// Exit status: 0 built; 2 bad input (or a world of another size); 3
+/// It says it is there on rt/termes/coordinator_presence, and refuses to
+/// run (exit status 2, before it publishes anything of the build) when
+/// another coordinator is on the same domain and partition that is
+/// assigning already or, if neither is, started first.
+/// Exit status: 0 built; 2 bad input (or a world of another size, or
+/// another coordinator on the domain); 3
 /// internal error (an illegal plan, a rejected tick, a wrong final
 /// structure); 4 stopped or out of time before the build was done.
 int run_coordinator(const CoordinatorNodeOptions& options);
