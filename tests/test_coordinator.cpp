@@ -62,6 +62,25 @@ TEST(Coordinator, OneRobotIsNoSlowerThanThePlansOwnWalks) {
   }
 }
 
+TEST(Coordinator, TheFasterOrderKeepsTheShorterOfBoth) {
+  const HeightMap input =
+      read_structure((std::filesystem::path(TERMES_DATA_DIR) / "giza.txt").string());
+  const Plan plan = planner::make_plan(input);
+  const auto urgency =
+      run_checked(plan, {.robots = 8, .order = sim::TaskOrder::Urgency}, "giza urgency");
+  const auto layers = run_checked(plan, {.robots = 8, .order = sim::TaskOrder::Layers}, "layers");
+  const auto faster = run_checked(plan, {.robots = 8, .order = sim::TaskOrder::Faster}, "faster");
+  EXPECT_EQ(urgency.order, sim::TaskOrder::Urgency);
+  EXPECT_EQ(layers.order, sim::TaskOrder::Layers);
+  EXPECT_EQ(faster.schedule.makespan,
+            std::min(urgency.schedule.makespan, layers.schedule.makespan));
+  EXPECT_EQ(faster.order, layers.schedule.makespan < urgency.schedule.makespan
+                              ? sim::TaskOrder::Layers
+                              : sim::TaskOrder::Urgency);
+  // The orders really differ here: Giza's rmst plan only adds.
+  EXPECT_NE(urgency.schedule.makespan, layers.schedule.makespan);
+}
+
 TEST(Coordinator, MoreRobotsFinishSoonerOnAWideStructure) {
   const HeightMap input =
       read_structure((std::filesystem::path(TERMES_DATA_DIR) / "giza.txt").string());
