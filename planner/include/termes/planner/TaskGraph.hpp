@@ -75,8 +75,11 @@ struct TaskGraph {
             static_cast<size_t>(successor_begin[task + 1] - successor_begin[task])};
   }
   /// A lower bound on the makespan of any K-robot schedule that performs
-  /// these actions, whatever paths the robots take:
-  /// max(cell_chain_ticks, ceil(total_min_ticks / K)).
+  /// these actions, each on a trip of its own from the reservoir and back
+  /// (as the coordinator does), whatever paths the robots take:
+  /// max(cell_chain_ticks, ceil(total_min_ticks / K)). A robot that carried
+  /// a removed block straight to its next place would share one walk
+  /// between two actions, which total_min_ticks does not allow for.
   int64_t makespan_lower_bound(int32_t robots) const;
 };
 
