@@ -32,7 +32,7 @@ trap 'rm -f "$table"' EXIT
   echo
   echo "| test | injects | must hold | measured | status |"
   echo "|---|---|---|---|---|"
-  for t in packet_loss partition agent_kills coordinator_restart world_restart late_world checker_selftest; do
+  for t in packet_loss partition agent_kills coordinator_restart world_restart late_world lost_assignment checker_selftest; do
     f=$results/$t.txt
     if [ -f "$f" ]; then
       echo "| \`faults.$t\` | $(value "$f" injects | cell) | $(value "$f" holds | cell) | $(value "$f" result | cell) | $(value "$f" status) (seed $(value "$f" seed)) |"

@@ -200,7 +200,7 @@ class AgentNode {
       for (auto& [id, m] : newest) raw_.push_back(std::move(m));
       return;
     }
-    bool acknowledge = false;
+    std::vector<Robot*> acknowledge;
     for (const auto& m : std::exchange(raw_, {})) {
       Robot* r = robot(m.robot_id());
       const auto a = dds::from_wire(m, *g);
@@ -216,10 +216,12 @@ class AgentNode {
                    r->id, a->sequence, a->tick, kDropAssignmentVariable, drop_assignment_);
         continue;
       }
-      acknowledge |= dispatch(*r, *a);
+      if (dispatch(*r, *a) &&
+          std::find(acknowledge.begin(), acknowledge.end(), r) == acknowledge.end())
+        acknowledge.push_back(r);
     }
-    // The acknowledgement: the robots' states now name what they took.
-    if (acknowledge) publish_states();
+    // The acknowledgement: these robots' states now name what they took.
+    for (Robot* r : acknowledge) publish_state(*r, *g);
   }
 
   /// Whether `sequence` is an assignment robot `r` has not had yet.
