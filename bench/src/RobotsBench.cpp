@@ -69,7 +69,8 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   double disney_median_ms = -1, disney_mean_ms = -1, disney_all_median_ms = -1;
 
   fmt::print(out,
-             "Robots: the rmst plan (phase offsets) executed by K robots. speed-up = "
+             "Robots: the rmst plan (phase offsets) executed by K robots, each schedule the "
+             "shorter of the two task orders (urgency, layers). speed-up = "
              "makespan(1)/makespan(K); LB = max(longest chain of actions on one cell, "
              "ceil(sum of shortest conceivable trips / K)); ms/tick = coordinator time per "
              "tick, mean over all ticks, and median over ticks that planned a trip.\n\n");
