@@ -76,8 +76,8 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "tick, mean over all ticks, and median over ticks that planned a trip.\n\n");
   fmt::print(out,
              "| Instance | ops | plan ticks | K | makespan | LB | makespan/LB | speed-up | "
-             "efficiency | ms/tick mean | ms/planning tick median | legal |\n");
-  fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+             "efficiency | order | ms/tick mean | ms/planning tick median | legal |\n");
+  fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|\n");
   // The progress line counts simulations: every team on every instance, the
   // tree choices and the task sizes.
   const std::vector<Instance> all = instances(options);
@@ -131,12 +131,13 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
         disney_mean_ms = res.mean_tick_seconds * 1e3;
         disney_all_median_ms = res.median_tick_seconds * 1e3;
       }
-      fmt::print(
-          out,
-          "| {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {} |\n",
-          inst.name, plan.operations(), res.plan_ticks, k, m, res.lower_bound, ratio, speedup,
-          speedup / k, res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
-          options.check ? (r.legal ? "yes" : "NO") : "unchecked");
+      fmt::print(out,
+                 "| {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {:.3f} | {:.3f} "
+                 "| {} |\n",
+                 inst.name, plan.operations(), res.plan_ticks, k, m, res.lower_bound, ratio,
+                 speedup, speedup / k, res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
+                 res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
+                 options.check ? (r.legal ? "yes" : "NO") : "unchecked");
     }
     makespans.series.push_back(std::move(made));
     makespans.series.push_back(std::move(bound));
