@@ -4,6 +4,7 @@
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace termes::sim {
 
@@ -14,9 +15,7 @@ double median(std::vector<double> v) {
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
 }
-}  // namespace
 
-namespace {
 SimResult simulate_once(const Plan& plan, const SimOptions& options) {
   coordinator::Build build(plan, {.tasks = options.tasks, .coordinator = options.coordinator});
   int32_t next_id = 0;
@@ -120,7 +119,7 @@ SimResult simulate(const Plan& plan, const SimOptions& options) {
   }
   SimResult a = simulate_once(plan, urgency);
   SimResult b = simulate_once(plan, layers);
-  return b.schedule.makespan < a.schedule.makespan ? b : a;
+  return std::move(b.schedule.makespan < a.schedule.makespan ? b : a);
 }
 
 }  // namespace termes::sim
