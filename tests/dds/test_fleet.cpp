@@ -206,7 +206,7 @@ TEST(Fleet, ARestartedCoordinatorRedoesNothing) {
   const auto at_kill = fleet.state();
   ASSERT_TRUE(at_kill);
   NodeProcess& second = fleet.coordinator("coordinator2");
-  ASSERT_EQ(second.wait_for(100s), 0) << second.err();
+  ASSERT_EQ(second.wait_for(100s), 0) << second.err() << "world:\n" << world.err();
   print_summary("coordinator_restart", second);
   EXPECT_NE(second.err().find("resuming at world tick"), std::string::npos) << second.err();
   EXPECT_NE(second.err().find("actions are done"), std::string::npos)
