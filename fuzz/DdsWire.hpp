@@ -15,15 +15,23 @@
 #include "termes/msg/ActionResultPubSubTypes.h"
 #include "termes/msg/AssignmentPubSubTypes.h"
 #include "termes/msg/BuildProgressPubSubTypes.h"
+#include "termes/msg/CoordinatorPresencePubSubTypes.h"
 #include "termes/msg/RobotStatePubSubTypes.h"
 #include "termes/msg/WorldStatePubSubTypes.h"
 #include "termes/planner/Planner.hpp"
 
 namespace termes::fuzz {
 
-/// The first byte of an input, modulo 5.
-enum class WireKind : uint8_t { RobotState, Assignment, ActionResult, WorldState, BuildProgress };
-inline constexpr int kWireKinds = 5;
+/// The first byte of an input, modulo 6.
+enum class WireKind : uint8_t {
+  RobotState,
+  Assignment,
+  ActionResult,
+  WorldState,
+  BuildProgress,
+  CoordinatorPresence,
+};
+inline constexpr int kWireKinds = 6;
 
 /// The plan whose workspace the samples are decoded against, and which the
 /// coordinator part resumes: small, so that a resumed build takes

@@ -1,8 +1,9 @@
 // Fuzz target: every DDS message, from raw bytes to what the coordinator
-// does with it. The first byte picks the type, modulo 5: RobotState_,
-// Assignment_, ActionResult_, WorldState_, BuildProgress_ (the coordinator
-// reads robot states, results and world states; agents read assignments,
-// observers progress). The rest is the payload as it travels. It is
+// does with it. The first byte picks the type, modulo 6: RobotState_,
+// Assignment_, ActionResult_, WorldState_, BuildProgress_,
+// CoordinatorPresence_ (the coordinator reads robot states, results, world
+// states and its rivals' presence; agents read assignments, observers
+// progress). The rest is the payload as it travels. It is
 // deserialized by the generated PubSubType as a DataReader would, then
 // converted by the validating from_wire (idl/src/Convert.cpp).
 //  - Every accepted value must satisfy the limits Convert.hpp documents, and
@@ -150,6 +151,36 @@ void build_progress(const uint8_t* data, size_t size) {
   FUZZ_CHECK(dds::to_wire(p) == m, "to_wire gives back the accepted sample");
 }
 
+/// A rival's presence decides whether a coordinator may run at all, so the
+/// order over presences must stay total: of two different coordinators,
+/// exactly one keeps the domain.
+void coordinator_presence(const uint8_t* data, size_t size) {
+  wire::CoordinatorPresence_ m = dds::to_wire(dds::CoordinatorPresence{});
+  const bool decoded = deserialize<wire::CoordinatorPresence_PubSubType>(data, size, m);
+  const auto d = dds::from_wire(m);
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
+  if (!d) {
+    FUZZ_CHECK(refused_as(d.error(), "CoordinatorPresence_"), "a refusal names the type");
+    return;
+  }
+  const dds::CoordinatorPresence& p = *d;
+  FUZZ_CHECK(p.instance != 0, "instance ids are never 0");
+  FUZZ_CHECK(p.started_ns >= 0 && p.coordinator >= 0 && p.pid >= 0,
+             "start, coordinator id and pid are not negative");
+  FUZZ_CHECK(p.host.size() <= dds::CoordinatorPresence::kMaxHostName, "a bounded host name");
+  FUZZ_CHECK(p.host.find_first_of(std::string_view("\0\n\r", 3)) == std::string::npos,
+             "no NUL or line break in the host name, which goes to the log");
+  FUZZ_CHECK(dds::to_wire(p) == m, "to_wire gives back the accepted sample");
+  FUZZ_CHECK(!dds::outranks(p, p), "no coordinator outranks itself");
+  for (const bool assigning : {false, true}) {
+    dds::CoordinatorPresence rival{.instance = p.instance == UINT64_MAX ? 1 : p.instance + 1,
+                                   .started_ns = p.started_ns,
+                                   .assigning = assigning};
+    FUZZ_CHECK(dds::outranks(p, rival) != dds::outranks(rival, p),
+               "of two coordinators exactly one keeps the domain");
+  }
+}
+
 /// A restarted coordinator resuming from world state `w`, every tick judged
 /// by the world's rules.
 void resume_from(const dds::WorldSnapshot& w) {
@@ -260,6 +291,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case fuzz::WireKind::ActionResult: action_result(payload, n); break;
     case fuzz::WireKind::WorldState: world_state(payload, n); break;
     case fuzz::WireKind::BuildProgress: build_progress(payload, n); break;
+    case fuzz::WireKind::CoordinatorPresence: coordinator_presence(payload, n); break;
   }
   return 0;
 }

@@ -134,6 +134,14 @@ int main(int argc, char** argv) {
                                             .robots_active = 2,
                                             .reassignments = 1,
                                             .finished = false})));
+  write(dir, "coordinator-presence", K::CoordinatorPresence,
+        fuzz::serialize<wire::CoordinatorPresence_PubSubType>(
+            dds::to_wire(dds::CoordinatorPresence{.instance = 0x9e3779b97f4a7c15ULL,
+                                                  .started_ns = 1765600000000000000,
+                                                  .assigning = true,
+                                                  .coordinator = 0,
+                                                  .pid = 4242,
+                                                  .host = "builder-1"})));
   std::printf("dds_seeds: wrote %d samples to %s\n", written, dir.c_str());
   return 0;
 }
