@@ -13,7 +13,6 @@ namespace {
 using R = ScheduleRule;
 using Verdict = std::optional<ScheduleViolation>;
 
-constexpr int32_t kOffGrid = WorldModel::kOffGrid;
 constexpr int32_t kNobody = -1;
 constexpr int32_t kStays = -2;  // next_: the robot neither moves nor exits this tick
 
