@@ -172,8 +172,14 @@ class Search {
     const int32_t climb = std::max(best_nb_, stand_height_ - 1);
     min_in_ = outside_ok_ ? 0 : 1 + climb;
     out_after_ = climb + 1;
+    // Entries in order of the least a trip through them can still need:
+    // the reservoir's successors are generated lazily in that order (see
+    // expand_entries), since most of a large workspace's boundary is never
+    // worth stepping onto.
     for (int32_t c = 0; c < g_.cells(); ++c)
-      if (g_.is_boundary(c)) entries_.push_back(c);
+      if (g_.is_boundary(c))
+        entries_.emplace_back(std::min(heuristic_before(c, 0), heuristic_before(c, 1)), c);
+    std::sort(entries_.begin(), entries_.end());
   }
 
   std::optional<PlannedTrip> run(int64_t start, int64_t max_expansions,
@@ -200,6 +206,10 @@ class Search {
       open_.pop();
       // Every trip left ends at f or later: none beats the bound.
       if (f + t0_ >= end_before) return std::nullopt;
+      if (id == kEntries) {
+        expand_entries();
+        continue;
+      }
       const Node n = nodes_[id];
       SeenTable::Slot& b = seen_.at(key(n));
       if (b.closed || b.time != n.time || b.on_grid != n.on_grid) continue;  // stale
@@ -309,8 +319,9 @@ class Search {
         const int64_t tick = act_tick(0, t);
         if (tick < kForever) push(Node{tick + 1, t0_, kForever, kOff, id, 1, Step::Act});
       }
-      for (int32_t b : entries_)
-        step_into(id, n, b, Step::Enter, t, kForever, [](int32_t h, int64_t) { return h <= 1; });
+      entry_parent_ = id;
+      entry_next_ = 0;
+      push_entries();
       return;
     }
     const int32_t here = height_of(n);
@@ -332,6 +343,26 @@ class Search {
         return o == kNobody || o == req_.robot || t_.occupant(n.cell, tick + 1) != o;
       });
     }
+  }
+
+  // Partial expansion of the reservoir (Yoshizumi et al., 2000): one open
+  // entry stands for the boundary cells not yet stepped onto, keyed by the
+  // least f any of them can have. Every state it would generate has at
+  // least that f, so states still leave the open list in f order, and the
+  // search finds the same trips while pushing only the entries it needs.
+  void push_entries() {
+    if (entry_next_ >= entries_.size()) return;
+    const int64_t t = nodes_[entry_parent_].time;
+    const int64_t f = (t + 1 - t0_) + entries_[entry_next_].first;
+    if (f + t0_ < end_before_) open_.emplace(f, 0, -(t + 1), kEntries);
+  }
+  void expand_entries() {
+    const Node n = nodes_[entry_parent_];
+    const int64_t least = entries_[entry_next_].first;
+    for (; entry_next_ < entries_.size() && entries_[entry_next_].first == least; ++entry_next_)
+      step_into(entry_parent_, n, entries_[entry_next_].second, Step::Enter, n.time, kForever,
+                [](int32_t h, int64_t) { return h <= 1; });
+    push_entries();
   }
 
   PlannedTrip build(int32_t id, int64_t expansions) const {
@@ -381,7 +412,10 @@ class Search {
   int64_t end_before_ = std::numeric_limits<int64_t>::max();
   int64_t t0_ = 0;
   std::vector<Node> nodes_;
-  std::vector<int32_t> entries_;
+  std::vector<std::pair<int64_t, int32_t>> entries_;  // (least f from there, boundary cell)
+  static constexpr int32_t kEntries = -1;             // the open entry for the entries not made
+  size_t entry_next_ = 0;
+  int32_t entry_parent_ = -1;
   IntervalCache& scratch_ = interval_cache();
   SeenTable& seen_ = seen_table();
   using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
