@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -93,6 +95,22 @@ double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const auto i = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
   return v[std::min(i, v.size() - 1)];
+}
+
+/// A test hook that kills the coordinator while it publishes a tick, for
+/// real: with TERMES_TEST_DIE_MID_TICK=T in its environment, the
+/// coordinator publishes all but the last assignment of its first tick at
+/// or after world tick T that has two or more, then SIGKILLs itself (as a
+/// kill landing between two writes would; tests/dds/test_fleet.cpp). Unset:
+/// never.
+constexpr const char* kDieMidTickVariable = "TERMES_TEST_DIE_MID_TICK";
+std::optional<int64_t> die_mid_tick_from_environment() {
+  const char* v = std::getenv(kDieMidTickVariable);
+  if (v == nullptr || *v == '\0') return std::nullopt;
+  char* end = nullptr;
+  const long long t = std::strtoll(v, &end, 10);
+  if (end == nullptr || *end != '\0') return std::nullopt;
+  return t;
 }
 
 /// One assignment waiting for its result.
@@ -527,7 +545,16 @@ class CoordinatorNode {
         throw Stop{kExitInternal, "Fast DDS refused the coordinator's presence"};
     }
     double seconds = 0;
+    const bool die = die_mid_tick_ && tick >= *die_mid_tick_ && n >= 2;
+    int32_t written = 0;
     for (const ScheduleEvent& e : publication_order(events)) {
+      if (die && ++written == n) {
+        fmt::print(stderr,
+                   "termes coordinator: {}={}: dying after {} of the {} assignments of tick {}\n",
+                   kDieMidTickVariable, *die_mid_tick_, n - 1, n, tick);
+        std::fflush(stderr);
+        std::raise(SIGKILL);
+      }
       const uint64_t seq = ++seq_[e.robot];
       ScheduleEvent global = e;
       global.tick = tick;
@@ -1069,6 +1096,7 @@ class CoordinatorNode {
   std::vector<double> rtt_ms_;
   std::vector<double> detections_;
   uint64_t refused_ = 0;
+  const std::optional<int64_t> die_mid_tick_ = die_mid_tick_from_environment();  ///< test hook
 
   /// What the dashboard shows of one robot beyond its state sample.
   struct Board {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include <fcntl.h>
@@ -40,12 +42,26 @@ bool is_plan_file(const std::string& path) {
   return first != std::string::npos && text[first] == '{';
 }
 
+/// A test hook that loses, on the way to the world only, the last sample a
+/// coordinator wrote before it died: with TERMES_TEST_LOSE_DYING_ASSIGNMENT=1
+/// in its environment, when the coordinator of a pending tick is gone with
+/// assignments of it missing, the world forgets the one it received last,
+/// as if a kill mid-write had let the robot's agent have it and not the
+/// world (tests/dds/test_fleet.cpp). A reliable topic offers no way to lose
+/// exactly that sample.
+constexpr const char* kLoseDyingAssignmentVariable = "TERMES_TEST_LOSE_DYING_ASSIGNMENT";
+bool lose_dying_assignment_from_environment() {
+  const char* v = std::getenv(kLoseDyingAssignmentVariable);
+  return v != nullptr && std::string_view(v) == "1";
+}
+
 /// The assignments of one tick the world has seen, and how many it expects.
 struct PendingTick {
   int64_t tick = 0;
   int32_t expected = 0;
   std::map<int32_t, dds::Assignment> assigned;  // by robot
   dds::WriterKey writer{};
+  int32_t last_robot = -1;  // whose assignment came last
   Clock::time_point first_seen, last_seen;
   bool orphaned = false;  // its coordinator is gone
 };
@@ -136,11 +152,16 @@ class WorldNode {
         for (auto& [t, p] : pending_)
           if (p.writer == w && !p.orphaned) {
             p.orphaned = true;
-            if (static_cast<int32_t>(p.assigned.size()) < p.expected)
+            if (static_cast<int32_t>(p.assigned.size()) >= p.expected) continue;
+            if (lose_dying_assignment_ && p.assigned.erase(p.last_robot))
               fmt::print(stderr,
-                         "termes world: the coordinator of tick {} is gone after {} of its {} "
-                         "assignments; settling those\n",
-                         t, p.assigned.size(), p.expected);
+                         "termes world: {}=1: forgetting robot {}'s assignment of tick {}, the "
+                         "last its dead coordinator sent\n",
+                         kLoseDyingAssignmentVariable, p.last_robot, t);
+            fmt::print(stderr,
+                       "termes world: the coordinator of tick {} is gone after {} of its {} "
+                       "assignments; settling those\n",
+                       t, p.assigned.size(), p.expected);
           }
       while (settle_one()) changed = true;
       if (changed) publish();
@@ -247,6 +268,7 @@ class WorldNode {
       p.expected = std::max(p.expected, a->tick_robots);
       p.writer = dds::writer_key(t.info.publication_handle);
       p.last_seen = now;
+      p.last_robot = a->robot;
       auto [it, fresh] = p.assigned.try_emplace(a->robot, *a);
       if (!fresh && it->second.sequence != a->sequence) {
         fmt::print(stderr,
@@ -493,6 +515,7 @@ class WorldNode {
   dds::Reader<wire::ActionResult_> results_;
   dds::Reader<wire::RobotState_> states_;
   uint64_t refused_ = 0;
+  const bool lose_dying_assignment_ = lose_dying_assignment_from_environment();  // test hook
   Clock::time_point started_ = Clock::now();
   // Every applied action and every robot taken off the grid, one line
   // each: "tick robot sequence action row col carry wall_ms" (action
