@@ -137,7 +137,7 @@ class AgentNode {
                "termes agent: robots {}..{} stop: executed={} stale_refused={} resent={} "
                "resynced={}\n",
                options_.first_id, options_.first_id + options_.count - 1, executed_.load(),
-               stale_refused_.load(), resent_, resynced_);
+               stale_refused_.load(), resent_, resynced_.load());
     // Leave visibly: every reader sees the robots' instances disposed now,
     // instead of waiting for the liveliness lease.
     for (auto& r : robots_) states_.dispose(dds::to_wire(r->status, grid()));
@@ -244,37 +244,69 @@ class AgentNode {
                options_.node.domain);
   }
 
-  /// A robot the world took off the grid (it was lost: a partition, a
-  /// crash) is off the grid: once a world that has listed the robot has
-  /// settled its last action and no longer has it on a cell, the robot goes
-  /// back to the reservoir, from where the coordinator lets it join again.
-  /// (A real robot would be carried off; the simulated one follows the
-  /// world, the source of truth.)
+  /// A robot takes the world's account of where it stands once the world
+  /// has settled every action it took: the world is the source of truth.
+  /// (A real robot would be carried off or told; the simulated one follows
+  /// the world.)
+  /// - A robot the world took off the grid (it was lost: a partition, a
+  ///   crash) goes back to the reservoir, from where the coordinator lets it
+  ///   join again; only once a world state has listed it, since the world
+  ///   lists every robot on its grid.
+  /// - A robot whose last action the world never applied stands where the
+  ///   world has it. A coordinator killed while it wrote a tick can have
+  ///   reached this agent with an assignment and not the world, which then
+  ///   settled the tick without it; the restarted coordinator plans from the
+  ///   world's account. Going on from its own, the robot refused every later
+  ///   assignment, and the world rejected the tick in which another robot
+  ///   moved into the cell it had the robot on (CI, once).
   void resync_from_world() {
     std::lock_guard<std::mutex> world_lock(world_.mutex);
     if (!world_.latest) return;
     const dds::WorldSnapshot& w = *world_.latest;
     for (auto& r : robots_) {
       std::lock_guard<std::mutex> lock(r->mutex);
-      const auto it = std::find_if(w.robots.begin(), w.robots.end(),
-                                   [&](const dds::WorldRobot& x) { return x.robot == r->id; });
-      if (it != w.robots.end()) {
-        r->world_knows = true;
-        if (it->cell >= 0) continue;
-      }
-      if (!r->world_knows || r->next || r->executing || !r->status.on_grid() ||
-          w.tick <= r->last_tick)
-        continue;
+      if (r->next || r->executing) continue;
+      follow_world(*r, w);
+    }
+  }
 
+  /// Makes robot `r`'s account of itself the world's (resync_from_world),
+  /// if `w` has settled every action it took. Call with world_.mutex and
+  /// r.mutex held, while the robot is idle or about to act.
+  void follow_world(Robot& r, const dds::WorldSnapshot& w) {
+    const auto it = std::find_if(w.robots.begin(), w.robots.end(),
+                                 [&](const dds::WorldRobot& x) { return x.robot == r.id; });
+    if (it != w.robots.end()) r.world_knows = true;
+    if (!r.world_knows || w.tick <= r.last_tick) return;
+    dds::RobotStatus& s = r.status;
+    const int32_t cell = it != w.robots.end() ? it->cell : -1;
+    const bool carrying = cell >= 0 && it->carrying;
+    if (s.cell == cell && (cell < 0 || s.carrying == carrying)) return;
+    // On the grid by the world's account only: back on it if the world
+    // never settled the robot's last assignment (an exit it did not apply),
+    // but not a robot that started afresh (a restarted agent), whose
+    // sequence the world is ahead of.
+    if (cell >= 0 && !s.on_grid() && it->sequence >= s.sequence) return;
+    const Grid g = grid_of(w.heights);
+    const auto name = [&](int32_t c) {
+      return c < 0 ? std::string("the reservoir") : fmt::format("({}, {})", g.row(c), g.col(c));
+    };
+    if (cell < 0) {
       fmt::print(stderr,
                  "termes agent: robot {}: the world has taken it off the grid (at tick {}); back "
                  "in the reservoir\n",
-                 r->id, w.tick);
-      r->status.cell = -1;
-      r->status.height = 0;
-      r->status.carrying = false;
-      ++resynced_;
+                 r.id, w.tick);
+    } else {
+      fmt::print(stderr,
+                 "termes agent: robot {}: the world has it on {}{}, not on {}{}, at tick {} "
+                 "(settled up to assignment {}; the robot executed {}): it goes on from there\n",
+                 r.id, name(cell), carrying ? " with a block" : "", name(s.cell),
+                 s.carrying ? " with a block" : "", w.tick, it->sequence, s.sequence);
     }
+    s.cell = cell;
+    s.height = cell >= 0 ? w.heights.data()[cell] : 0;
+    s.carrying = carrying;
+    ++resynced_;
   }
 
   /// Says again how a robot's last action ended while the world has not
@@ -367,6 +399,14 @@ class AgentNode {
         // The world settled this tick without the robot: it took the robot
         // for lost. Acting on it now would act on a picture that is gone.
         stale = world_.latest->tick > a.tick;
+        if (world_.latest->tick == a.tick) {
+          // The start of this tick: the robot acts from where the world has
+          // it (resync_from_world), even if the main loop has not looked yet.
+          std::lock_guard<std::mutex> robot_lock(r.mutex);
+          follow_world(r, *world_.latest);
+          before = r.status;
+          c.from_cell = before.cell;
+        }
         const HeightMap& h = world_.latest->heights;
         c.grid = grid_of(h);
         c.heights_known = world_.latest->tick >= a.tick;
@@ -483,7 +523,7 @@ class AgentNode {
   std::atomic<uint64_t> executed_{0};       // actions the drivers carried out
   std::atomic<uint64_t> stale_refused_{0};  // assignments for ticks settled without the robot
   uint64_t resent_ = 0;                     // results said again to a world that had not settled
-  uint64_t resynced_ = 0;                   // robots put back in the reservoir by the world
+  std::atomic<uint64_t> resynced_{0};       // robots that took the world's account of them
   std::chrono::steady_clock::time_point last_resend_{};
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   bool said_no_world_ = false;

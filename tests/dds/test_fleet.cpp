@@ -215,6 +215,67 @@ TEST(Fleet, ARestartedCoordinatorRedoesNothing) {
   expect_built(fleet, world, want, true);  // nothing redone, nothing lost
 }
 
+/// An environment variable for the processes started while it lives (they
+/// copy the environment when spawned).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+// The race behind a CI failure of ARestartedCoordinatorRedoesNothing (the
+// restarted coordinator exited 3: the world rejected a tick). A SIGKILL
+// between two writes of a tick; the last assignment written reached the
+// robot's agent and not the world, which settled the tick without it once
+// the coordinator was gone. The robot had acted, so its own account of
+// where it stood was not the world's, and the restarted coordinator plans
+// from the world's: the robot refused every later assignment ("exit from an
+// interior cell"), and the world rejected the tick in which another robot
+// moved into the cell the world had it on. Both halves are test hooks that
+// make it happen every run: TERMES_TEST_DIE_MID_TICK (the coordinator
+// SIGKILLs itself before the last assignment of a tick) and
+// TERMES_TEST_LOSE_DYING_ASSIGNMENT (the world forgets the last one it got
+// from the dead coordinator).
+TEST(Fleet, ARobotWhoseLastActionTheWorldNeverSawGoesOnFromTheWorld) {
+  const std::string input = kData + "/taj_mahal.txt";
+  const Expected want = expected(input);
+  Fleet fleet("die-mid-tick", 27, input);
+  NodeProcess* world = nullptr;
+  {
+    const ScopedEnv lose("TERMES_TEST_LOSE_DYING_ASSIGNMENT", "1");
+    world = &fleet.world();
+  }
+  std::vector<NodeProcess*> agents;
+  for (int32_t k = 0; k < 2; ++k) agents.push_back(&fleet.agent(4 * k, 4, 0.0005));
+  NodeProcess* first = nullptr;
+  {
+    const ScopedEnv die("TERMES_TEST_DIE_MID_TICK", "150");
+    first = &fleet.coordinator("coordinator1");
+  }
+  ASSERT_EQ(first->wait_for(100s), 128 + SIGKILL) << first->err();
+  NodeProcess& second = fleet.coordinator("coordinator2");
+  ASSERT_EQ(second.wait_for(100s), 0) << second.err() << "world:\n" << world->err();
+  print_summary("die_mid_tick", second);
+  // The world did settle a tick without the robot's last action.
+  std::smatch m;
+  const std::string world_log = world->err();
+  ASSERT_TRUE(std::regex_search(world_log, m, std::regex("forgetting robot ([0-9]+)'s assignment")))
+      << world_log;
+  const int32_t robot = std::stoi(m[1]);
+  const std::string agent_log = agents[static_cast<size_t>(robot / 4)]->err();
+  std::printf("die_mid_tick: robot %d's action was not applied; its agent says: %s\n", robot,
+              agent_log.find(fmt::format("robot {}: the world has", robot)) != std::string::npos
+                  ? "it went on from the world's account"
+                  : "nothing (the action left the robot where it was)");
+  EXPECT_EQ(agent_log.find("refuses assignment"), std::string::npos) << agent_log;
+  expect_built(fleet, *world, want, true);  // nothing redone, nothing lost
+}
+
 TEST(Fleet, LateAgentsGetWork) {
   const std::string input = kData + "/stepped_pyramid.txt";
   const Expected want = expected(input);
