@@ -70,6 +70,33 @@ TEST(WorldModel, RefusesMalformedTicks) {
   EXPECT_TRUE(w.robots_on_grid().empty());
 }
 
+TEST(WorldModel, ARobotThatFailedToLeaveBlocksTheRobotsFollowingIt) {
+  WorldModel w(matrix({{0, 0, 0, 0}, {0, 0, 0, 0}}));
+  // Robots 3, 2, 1 in a row on cells 0, 1, 2, and robot 9 on cell 4.
+  ASSERT_FALSE(w.apply_tick(0, std::vector{ev(0, 1, RobotAction::Enter, 0)}));
+  ASSERT_FALSE(w.apply_tick(1, std::vector{ev(1, 1, RobotAction::Move, 1)}));
+  ASSERT_FALSE(w.apply_tick(
+      2, std::vector{ev(2, 1, RobotAction::Move, 2), ev(2, 2, RobotAction::Enter, 0)}));
+  ASSERT_FALSE(
+      w.apply_tick(3, std::vector{ev(3, 2, RobotAction::Move, 1), ev(3, 3, RobotAction::Enter, 0),
+                                  ev(3, 9, RobotAction::Enter, 4)}));
+  // Each follows the one ahead, robot 9 onto robot 3's cell: legal whole.
+  const std::vector<ScheduleEvent> t4 = {
+      ev(4, 1, RobotAction::Move, 3), ev(4, 2, RobotAction::Move, 2),
+      ev(4, 3, RobotAction::Move, 1), ev(4, 9, RobotAction::Move, 0)};
+  WorldModel whole = w;
+  EXPECT_FALSE(whole.apply_tick(4, t4));
+  // Robot 1 did not move: robot 2 cannot follow it, so neither can robot 3,
+  // nor robot 9 onto robot 3's cell. Without those, the tick is legal.
+  const std::vector<int32_t> staying = {1};
+  const auto blocked = w.blocked_arrivals(t4, staying);
+  EXPECT_EQ(blocked, (std::vector<int32_t>{2, 3, 9}));
+  EXPECT_TRUE(w.apply_tick(4, std::vector{t4[1], t4[2], t4[3]}));  // robot 2 collides
+  EXPECT_FALSE(w.apply_tick(4, std::vector<ScheduleEvent>{}));
+  // Nothing blocks when the staying robot stood in nobody's way.
+  EXPECT_TRUE(w.blocked_arrivals(std::vector{t4[3]}, std::vector<int32_t>{2}).empty());
+}
+
 TEST(WorldModel, AVanishedRobotLeavesTheGridAndLosesItsBlock) {
   WorldModel w(matrix({{0, 0, 0}, {0, 0, 0}}));
   ASSERT_FALSE(w.apply_tick(0, std::vector{ev(0, 4, RobotAction::Enter, 0, true)}));

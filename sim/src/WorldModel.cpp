@@ -1,5 +1,6 @@
 #include "termes/sim/WorldModel.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include <fmt/format.h>
@@ -231,6 +232,27 @@ void WorldModel::forget_claims(std::span<const ScheduleEvent> events) {
       changer_[e.cell] = kNobody;
     }
   }
+}
+
+std::vector<int32_t> WorldModel::blocked_arrivals(std::span<const ScheduleEvent> events,
+                                                  std::span<const int32_t> staying) const {
+  std::vector<int32_t> stays(staying.begin(), staying.end());
+  std::vector<int32_t> blocked;
+  const auto stuck = [&](int32_t robot) {
+    return std::find(stays.begin(), stays.end(), robot) != stays.end();
+  };
+  for (bool more = true; more;) {
+    more = false;
+    for (const ScheduleEvent& e : events) {
+      if (!arrives(e.action) || e.cell < 0 || e.cell >= grid_.cells() || stuck(e.robot)) continue;
+      const int32_t b = occupant_[e.cell];
+      if (b == kNobody || b == e.robot || !stuck(b)) continue;
+      stays.push_back(e.robot);  // it stays too: robots following it in are blocked next
+      blocked.push_back(e.robot);
+      more = true;
+    }
+  }
+  return blocked;
 }
 
 void WorldModel::apply(std::span<const ScheduleEvent> events) {

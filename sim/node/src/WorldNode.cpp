@@ -170,9 +170,9 @@ class WorldNode {
     const bool reached = model_.heights() == target_;
     fmt::print(
         "world: tick={} version={} operations={} rejected={} robots_on_grid={} target={} "
-        "failed={} redelivered={}\n",
+        "failed={} blocked={} redelivered={}\n",
         tick_, version_, model_.operations(), rejected_, model_.robots_on_grid().size(),
-        reached ? "reached" : "not-reached", failed_, redelivered_);
+        reached ? "reached" : "not-reached", failed_, blocked_, redelivered_);
     std::fflush(stdout);
     return 0;
   }
@@ -363,6 +363,7 @@ class WorldNode {
     const int64_t t = p.tick;
     std::vector<ScheduleEvent> events;
     std::vector<int32_t> gone;
+    std::vector<int32_t> refused;  // robots that failed their action: they stay
     for (const auto& [robot, a] : p.assigned) {
       const auto it = results_seen_.find({robot, a.sequence});
       if (it == results_seen_.end()) {
@@ -376,6 +377,7 @@ class WorldNode {
 
       } else if (it->second.status == dds::ActionStatus::Failed) {
         ++failed_;
+        if (a.action) refused.push_back(robot);
         fmt::print(stderr,
                    "termes world: tick {}: robot {} failed assignment {}; nothing applied "
                    "for it\n",
@@ -386,6 +388,21 @@ class WorldNode {
       // Gone: it never answered, or it answered and then its state was lost
       // (not one that answered before the world heard it was back).
       if (it == results_seen_.end() || lost_since(robot, p.first_seen)) gone.push_back(robot);
+    }
+    // A robot that failed to leave its cell still stands there, so one that
+    // was to follow it in did not get there either, whatever its agent says
+    // (it takes the world's account next). Applying the tick whole would
+    // reject it, and a robot's failure is not a coordinator's bug.
+    for (const int32_t robot : model_.blocked_arrivals(events, refused)) {
+      const auto e = std::find_if(events.begin(), events.end(),
+                                  [&](const ScheduleEvent& x) { return x.robot == robot; });
+      fmt::print(stderr,
+                 "termes world: tick {}: robot {}'s {} onto ({}, {}) is not applied: the robot "
+                 "there did not leave\n",
+                 t, robot, action_name(e->action), model_.grid().row(e->cell),
+                 model_.grid().col(e->cell));
+      events.erase(e);
+      ++blocked_;
     }
     if (const auto v = model_.apply_tick(t, events)) {
       ++rejected_;
@@ -524,6 +541,7 @@ class WorldNode {
   std::string unsaved_;
   uint64_t journal_bytes_ = 0;
   uint64_t failed_ = 0;                       // actions the robots reported failed
+  uint64_t blocked_ = 0;                      // arrivals not applied: the robot there failed
   uint64_t redelivered_ = 0;                  // assignments and results ignored as already settled
   std::deque<Clock::duration> recent_ticks_;  // how long the last ticks waited to settle
   Clock::time_point last_wait_report_{};

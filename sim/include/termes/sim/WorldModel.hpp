@@ -35,6 +35,15 @@ class WorldModel {
   /// an event waits.
   std::optional<ScheduleViolation> apply_tick(int64_t tick, std::span<const ScheduleEvent> events);
 
+  /// The robots of `events` (one tick's, as for apply_tick) that cannot
+  /// arrive where the events have them because a robot in `staying` (it had
+  /// an action in the tick and did not do it: its driver refused it) still
+  /// stands there; and, in turn, those arriving on the cell of a robot so
+  /// blocked. Without them, the rest of a tick that was legal whole is
+  /// legal: staying robots only ever block arrivals.
+  std::vector<int32_t> blocked_arrivals(std::span<const ScheduleEvent> events,
+                                        std::span<const int32_t> staying) const;
+
   /// The robot vanished (its process died, or it broke down and was carried
   /// off): it leaves the grid at once, and the block it carried, if any, is
   /// lost. Nothing happens to a robot that is off-grid already.
