@@ -381,13 +381,14 @@ int run_sim(SimArgs args, bool tree_given) {
   print_summary(
       out,
       fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
-                  "makespan_1={} speedup={} plan_ticks={} tasks={} critical_path={} "
+                  "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
+                  "critical_path={} "
                   "reassignments={} resumptions={} quiet_waits={} convoys={} order={} "
                   "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
                   res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
-                  res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), solo_makespan,
-                  ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
-                  res.critical_path_ticks, res.stats.reassignments, res.resumptions,
+                  res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), res.uncongested,
+                  solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
+                  res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
                   res.stats.quiet_waits, res.stats.convoys,
                   res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
                   res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),

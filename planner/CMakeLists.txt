@@ -12,6 +12,7 @@ add_library(termes_planner
   src/RootedTree.cpp
   src/SpanningTrees.cpp
   src/TaskGraph.cpp
+  src/UncongestedSchedule.cpp
   src/TowerByTower.cpp
   src/TreeSearch.cpp
   src/TreeKind.cpp

@@ -16,6 +16,7 @@ add_executable(termes_tests
   test_reuse_and_reconfiguration.cpp
   test_schedule_file.cpp
   test_task_graph.cpp
+  test_uncongested_schedule.cpp
   test_coordinator.cpp
   test_world_model.cpp
   test_schedule_checker.cpp)

@@ -1,6 +1,7 @@
 // `termes bench robots`: the multi-robot targets. Teams of 1 to 32 robots
 // on the Table 2 models and Table 1 random instances; every schedule is
 // judged by the independent schedule checker.
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <ostream>
@@ -72,12 +73,15 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "Robots: the rmst plan (phase offsets) executed by K robots, each schedule the "
              "shorter of the two task orders (urgency, layers). speed-up = "
              "makespan(1)/makespan(K); LB = max(longest chain of actions on one cell, "
-             "ceil(sum of shortest conceivable trips / K)); ms/tick = coordinator time per "
+             "ceil(sum of shortest conceivable trips / K)); uncongested = the same DAG "
+             "list-scheduled with every trip at its shortest and no robot ever waiting for "
+             "another (not a bound: a yardstick); ms/tick = coordinator time per "
              "tick, mean over all ticks, and median over ticks that planned a trip.\n\n");
   fmt::print(out,
-             "| Instance | ops | plan ticks | K | makespan | LB | makespan/LB | speed-up | "
-             "efficiency | order | ms/tick mean | ms/planning tick median | legal |\n");
-  fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|\n");
+             "| Instance | ops | plan ticks | K | makespan | LB | makespan/LB | uncongested | "
+             "makespan/uncongested | speed-up | efficiency | order | ms/tick mean | ms/planning "
+             "tick median | legal |\n");
+  fmt::print(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|\n");
   // The progress line counts simulations: every team on every instance, the
   // tree choices and the task sizes.
   const std::vector<Instance> all = instances(options);
@@ -131,13 +135,16 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
         disney_mean_ms = res.mean_tick_seconds * 1e3;
         disney_all_median_ms = res.median_tick_seconds * 1e3;
       }
-      fmt::print(out,
-                 "| {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {:.3f} | {:.3f} "
-                 "| {} |\n",
-                 inst.name, plan.operations(), res.plan_ticks, k, m, res.lower_bound, ratio,
-                 speedup, speedup / k, res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
-                 res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
-                 options.check ? (r.legal ? "yes" : "NO") : "unchecked");
+      fmt::print(
+          out,
+          "| {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {:.2f} | {:.2f} | {} | "
+          "{:.3f} | {:.3f} | {} |\n",
+          inst.name, plan.operations(), res.plan_ticks, k, m, res.lower_bound, ratio,
+          res.uncongested,
+          static_cast<double>(m) / static_cast<double>(std::max<int64_t>(res.uncongested, 1)),
+          speedup, speedup / k, res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
+          res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
+          options.check ? (r.legal ? "yes" : "NO") : "unchecked");
     }
     makespans.series.push_back(std::move(made));
     makespans.series.push_back(std::move(bound));

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "termes/planner/UncongestedSchedule.hpp"
+
 namespace termes::sim {
 
 namespace {
@@ -37,7 +39,9 @@ SimResult simulate_once(const Plan& plan, const SimOptions& options) {
   const auto joins =
       std::count_if(options.changes.begin(), options.changes.end(),
                     [](const TeamChange& c) { return c.kind == TeamChange::Kind::Join; });
-  res.lower_bound = graph.makespan_lower_bound(options.robots + static_cast<int32_t>(joins));
+  const int32_t largest_team = options.robots + static_cast<int32_t>(joins);
+  res.lower_bound = graph.makespan_lower_bound(largest_team);
+  res.uncongested = planner::uncongested_makespan(graph, largest_team);
   Schedule& s = res.schedule;
   s.workspace = plan.workspace;
   s.initial = plan.initial;

@@ -47,6 +47,9 @@ struct SimResult {
   int64_t operations = 0;
   int64_t lower_bound =
       0;  ///< TaskGraph::makespan_lower_bound for the initial team plus every join
+  /// planner::uncongested_makespan for the same team: what it would need if
+  /// robots never waited for one another (not a bound).
+  int64_t uncongested = 0;
   int64_t tasks = 0;
   int64_t edges = 0;
   int64_t plan_ticks = 0;  ///< one robot walking the plan's own routes, trip after trip
