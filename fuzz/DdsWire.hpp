@@ -12,6 +12,7 @@
 #include "termes/core/Plan.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/dds/GuardedType.hpp"
+#include "termes/dds/Topics.hpp"
 #include "termes/msg/ActionResultPubSubTypes.h"
 #include "termes/msg/AssignmentPubSubTypes.h"
 #include "termes/msg/BuildProgressPubSubTypes.h"
@@ -22,16 +23,11 @@
 
 namespace termes::fuzz {
 
-/// The first byte of an input, modulo 6.
-enum class WireKind : uint8_t {
-  RobotState,
-  Assignment,
-  ActionResult,
-  WorldState,
-  BuildProgress,
-  CoordinatorPresence,
-};
-inline constexpr int kWireKinds = 6;
+/// The first byte of an input, modulo the number of topics, names the
+/// topic whose message the rest is: a new topic is fuzzed as soon as the
+/// target handles it.
+using WireKind = dds::Topic;
+inline constexpr int kWireKinds = static_cast<int>(dds::kTopics.size());
 
 /// The plan whose workspace the samples are decoded against, and which the
 /// coordinator part resumes: small, so that a resumed build takes
