@@ -286,6 +286,13 @@ bool looks_like_json(const std::string& path) {
   return first != std::string::npos && text[first] == '{';
 }
 
+/// --order of termes sim and termes coordinator (checked by CLI11 first).
+sim::TaskOrder task_order(const std::string& name) {
+  return name == "urgency"  ? sim::TaskOrder::Urgency
+         : name == "layers" ? sim::TaskOrder::Layers
+                            : sim::TaskOrder::Faster;
+}
+
 int run_sim(SimArgs args, bool tree_given) {
   for (const std::string& spec : args.leave) {  // TICK:ROBOT
     const auto colon = spec.find(':');
@@ -309,9 +316,7 @@ int run_sim(SimArgs args, bool tree_given) {
     if (c.robot >= team)
       throw InputError("--leave", fmt::format("robot {} never exists (team of {})", c.robot, team));
   args.options.robots = args.robots;
-  args.options.order = args.order == "urgency"  ? sim::TaskOrder::Urgency
-                       : args.order == "layers" ? sim::TaskOrder::Layers
-                                                : sim::TaskOrder::Faster;
+  args.options.order = task_order(args.order);
 
   Plan plan;
   std::vector<sim::TreeTrial> trials;
@@ -661,6 +666,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   coordc->add_option("--schedule", coord_options.schedule,
                      "Write the issued events as a checked termes-schedule/1 file");
+  std::string coord_order = "faster";
+  coordc
+      ->add_option("--order", coord_order,
+                   "Ready tasks by urgency, by layers, or faster: simulate both with the robots "
+                   "there at the start and keep the shorter")
+      ->check(CLI::IsMember({"urgency", "layers", "faster"}))
+      ->capture_default_str();
+  coordc
+      ->add_option("--expect-robots", coord_options.expect_robots,
+                   "--order faster simulates at least this many robots")
+      ->check(CLI::Range(0, limits::kMaxRobots))
+      ->capture_default_str();
   add_node_options(coordc, coord_options.node);
   std::string coord_http;
   add_http_options(coordc, coord_http, coord_options.http_token);
@@ -703,6 +720,10 @@ int main(int argc, char** argv) {
   launchc->add_flag("--json", launch_options.json, "Print the results as one JSON object");
   std::string launch_tree, launch_schedule;
   launchc->add_option("--tree", launch_tree, "Passed to the coordinator");
+  std::string launch_order = "faster";
+  launchc->add_option("--order", launch_order, "Passed to the coordinator")
+      ->check(CLI::IsMember({"urgency", "layers", "faster"}))
+      ->capture_default_str();
   launchc->add_option("--schedule", launch_schedule,
                       "Passed to the coordinator: write the checked schedule here");
   add_node_options(launchc, launch_options.node);
@@ -753,6 +774,7 @@ int main(int argc, char** argv) {
     if (*worldc) return world_node::run_world(world_options);
     if (*coordc) {
       if (!coord_http.empty()) coord_options.http = dashboard::parse_http_address(coord_http);
+      coord_options.order = task_order(coord_order);
       return coordinator_node::run_coordinator(coord_options);
     }
     if (*agentc) {
@@ -765,6 +787,10 @@ int main(int argc, char** argv) {
     }
     if (*launchc) {
       if (!launch_tree.empty()) launch_options.coordinator_args = {"--tree", launch_tree};
+      // The coordinator picks its task order for the team this launch starts.
+      launch_options.coordinator_args.insert(
+          launch_options.coordinator_args.end(),
+          {"--order", launch_order, "--expect-robots", std::to_string(launch_options.robots)});
       if (!launch_schedule.empty()) {
         launch_options.coordinator_args.push_back("--schedule");
         launch_options.coordinator_args.push_back(

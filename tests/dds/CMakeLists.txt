@@ -26,7 +26,7 @@ gtest_discover_tests(termes_dds_tests TEST_PREFIX dds. DISCOVERY_TIMEOUT 60
 # and its own run time.
 add_executable(termes_fleet_tests test_fleet.cpp test_nodes.cpp)
 target_link_libraries(termes_fleet_tests PRIVATE termes::dds termes::world_node termes::planner termes::sim
-  GTest::gtest GTest::gtest_main fmt::fmt termes_warnings)
+  termes::simulator GTest::gtest GTest::gtest_main fmt::fmt termes_warnings)
 target_include_directories(termes_fleet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(termes_fleet_tests PRIVATE TERMES_EXE="$<TARGET_FILE:termes>"
   TERMES_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

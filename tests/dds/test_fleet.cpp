@@ -29,6 +29,7 @@
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Workspace.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
+#include "termes/sim/Simulator.hpp"
 #include "termes/world_node/WorldStateFile.hpp"
 
 namespace termes::dds::test {
@@ -159,6 +160,38 @@ TEST(Fleet, EightAgentProcessesBuildTheTajMahal) {
   EXPECT_TRUE(verdict.ok()) << verdict.message();
   EXPECT_EQ(verdict.operations, want.operations);
   EXPECT_EQ(schedule.robots, 8);
+}
+
+/// --order faster, the default: the coordinator simulates the plan with
+/// the team it expects in both task orders and runs the shorter, as termes
+/// sim does. Giza's rmst plan only adds, and with 8 robots going by layers
+/// is the shorter (README, task order); the simulated makespans it logs
+/// must be the ones the coordinator core gives here, in plain C++.
+TEST(Fleet, TheCoordinatorRunsTheFasterTaskOrderForItsTeam) {
+  const std::string input = kData + "/giza.txt";
+  const Expected want = expected(input);
+  const Plan plan = planner::make_plan(read_structure(input));
+  sim::SimOptions o{.robots = 8};
+  o.order = sim::TaskOrder::Urgency;
+  const int64_t urgency = sim::simulate(plan, o).schedule.makespan;
+  o.order = sim::TaskOrder::Layers;
+  const int64_t layers = sim::simulate(plan, o).schedule.makespan;
+  ASSERT_LT(layers, urgency) << "the test needs an instance where layers win";
+
+  Fleet fleet("order", 28, input);
+  NodeProcess& world = fleet.world();
+  for (int32_t k = 0; k < 2; ++k) fleet.agent(4 * k, 4, 0.0002);
+  NodeProcess& coordinator =
+      fleet.start("coordinator", {"coordinator", input, "--expect-robots", "8"});
+  ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
+  EXPECT_NE(coordinator.err().find(fmt::format(
+                "task order layers (simulated with 8 robots: urgency {} ticks, layers {})", urgency,
+                layers)),
+            std::string::npos)
+      << coordinator.err();
+  EXPECT_EQ(summary_value(coordinator.out(), "order"), "layers");
+  EXPECT_EQ(summary_value(coordinator.out(), "operations"), std::to_string(want.operations));
+  expect_built(fleet, world, want, true);
 }
 
 /// The wall-clock second at which the coordinator logged robot `robot` lost.

@@ -389,8 +389,8 @@ class CoordinatorNode {
     bool on_grid = false;
     for (const auto& r : world_->robots) on_grid |= r.cell != kOffGrid;
     const bool restarted = world_->tick > 0 || world_->heights != plan_start_ || on_grid;
-    build_ = std::make_unique<coordinator::Build>(
-        restarted ? rest_of_plan() : plan_, coordinator::BuildOptions{.tasks = options_.tasks});
+    const Plan to_run = restarted ? rest_of_plan() : plan_;
+    build_ = std::make_unique<coordinator::Build>(to_run, build_options());
     if (restarted) {
       // Every robot the world has on the grid must speak up (or be dropped
       // by the world) before the build can plan around it.
@@ -408,6 +408,8 @@ class CoordinatorNode {
       }
       std::sort(team.begin(), team.end());
       for (const auto& [id, cell] : team) enlist(id, cell);
+      if (choose_order(static_cast<int32_t>(team.size())))
+        build_ = std::make_unique<coordinator::Build>(to_run, build_options());
       build_->resume(world_->heights, team);
       fmt::print(stderr,
                  "termes coordinator: resuming at world tick {} (version {}) with {} robots, {} on "
@@ -420,6 +422,8 @@ class CoordinatorNode {
       // that started with it join at tick 0 rather than one by one.
       while (roster_.alive_ids().empty()) pump(50ms);
       for (const auto gather = Clock::now() + kGather; Clock::now() < gather;) pump();
+      if (choose_order(static_cast<int32_t>(roster_.alive_ids().size())))
+        build_ = std::make_unique<coordinator::Build>(to_run, build_options());
       for (int32_t id : roster_.alive_ids()) {
         if (roster_.find(id)->status.on_grid()) continue;
         enlist(id, kOffGrid);
@@ -435,6 +439,38 @@ class CoordinatorNode {
     index_plan();
     publish_progress();
     push_dashboard(true);
+  }
+
+  coordinator::BuildOptions build_options() const {
+    coordinator::BuildOptions o{.tasks = options_.tasks};
+    o.coordinator.layered = layered_;
+    return o;
+  }
+
+  /// --order faster: simulates the whole plan with the team there is (or
+  /// the one expected, if larger) in both task orders and keeps the shorter,
+  /// as termes sim does. Robots that join later do not change the choice.
+  /// A coordinator that resumes a build decides on the whole plan as well,
+  /// so that it picks what the first one would have. True if the order
+  /// differs from the one the build was made with.
+  bool choose_order(int32_t team) {
+    const bool before = layered_;
+    if (options_.order != sim::TaskOrder::Faster) {
+      layered_ = options_.order == sim::TaskOrder::Layers;
+      return layered_ != before;
+    }
+    const int32_t k = std::max({team, options_.expect_robots, 1});
+    sim::SimOptions o{.robots = k, .tasks = options_.tasks};
+    o.order = sim::TaskOrder::Urgency;
+    const int64_t urgency = sim::simulate(plan_, o).schedule.makespan;
+    o.order = sim::TaskOrder::Layers;
+    const int64_t layers = sim::simulate(plan_, o).schedule.makespan;
+    layered_ = layers < urgency;
+    fmt::print(stderr,
+               "termes coordinator: task order {} (simulated with {} robots: urgency {} ticks, "
+               "layers {})\n",
+               layered_ ? "layers" : "urgency", k, urgency, layers);
+    return layered_ != before;
   }
 
   /// For a restarted coordinator: the plan's actions that have not
@@ -1025,14 +1061,15 @@ class CoordinatorNode {
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
         "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
         "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f} refused_samples={} "
-        "undecodable_samples={} resent_assignments={} stale_acknowledgements={}\n",
+        "undecodable_samples={} resent_assignments={} stale_acknowledgements={} order={}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
         reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
         rtt_ms_.empty() ? 0.0 : 1e3 * cpu / static_cast<double>(rtt_ms_.size()),
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()),
-        refused_, dds::undecodable_samples().load(), resent_, stale_acks_);
+        refused_, dds::undecodable_samples().load(), resent_, stale_acks_,
+        layered_ ? "layers" : "urgency");
     std::fflush(stdout);
     return kExitBuilt;
   }
@@ -1047,6 +1084,7 @@ class CoordinatorNode {
   int64_t plan_operations_;
   Plan plan_;
   std::unique_ptr<coordinator::Build> build_;
+  bool layered_ = false;  ///< the task order (choose_order)
   dds::Participant participant_;
   dds::Wakeup wakeup_;
   dds::ReaderEvents world_events_;

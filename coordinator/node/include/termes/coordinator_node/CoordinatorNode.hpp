@@ -8,6 +8,7 @@
 #include "termes/dds/Node.hpp"
 #include "termes/planner/TaskGraph.hpp"
 #include "termes/robot_agent/ActionTimes.hpp"
+#include "termes/sim/Simulator.hpp"
 
 namespace termes::coordinator_node {
 
@@ -16,6 +17,11 @@ struct CoordinatorNodeOptions {
   std::string input;          ///< a structure file or a termes-plan/1 file
   std::string tree = "rmst";  ///< tree strategy for a structure (as termes sim)
   planner::TaskGraphOptions tasks;
+  /// The order free robots take ready tasks in. Faster simulates the plan
+  /// with the robots there at the start (at least expect_robots) in both
+  /// orders and keeps the shorter.
+  sim::TaskOrder order = sim::TaskOrder::Faster;
+  int32_t expect_robots = 0;
   /// Give up after this many ticks (0: 4 x the plan's one-robot ticks +
   /// 1000 after every start or resumption, as termes sim does).
   int64_t max_ticks = 0;
