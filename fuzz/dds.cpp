@@ -58,6 +58,18 @@ bool refused_as(const std::string& error, std::string_view type) {
          error.compare(type.size(), 2, ": ") == 0;
 }
 
+/// Decodes `data` into `m` as a DataReader would and converts it with
+/// `from_wire`. A payload that did not decode must be refused, and a
+/// refusal must name the type.
+template <class PubSubType, class Wire, class FromWire>
+auto accept(const uint8_t* data, size_t size, Wire& m, std::string_view type, FromWire from_wire) {
+  const bool decoded = deserialize<PubSubType>(data, size, m);
+  auto d = from_wire(m);
+  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
+  if (!d) FUZZ_CHECK(refused_as(d.error(), type), "a refusal names the type");
+  return d;
+}
+
 bool in_grid(int32_t cell) { return cell >= 0 && cell < grid().cells(); }
 
 /// The cell an action names: inside the grid for enter, move, place and
@@ -71,13 +83,10 @@ void check_action_cell(const std::optional<RobotAction>& action, int32_t cell) {
 
 void robot_state(const uint8_t* data, size_t size) {
   wire::RobotState_ m = dds::to_wire(dds::RobotStatus{.robot = 1, .sequence = 2}, grid());
-  const bool decoded = deserialize<wire::RobotState_PubSubType>(data, size, m);
-  const auto d = dds::from_wire(m, grid());
-  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
-  if (!d) {
-    FUZZ_CHECK(refused_as(d.error(), "RobotState_"), "a refusal names the type");
-    return;
-  }
+  const auto d = accept<wire::RobotState_PubSubType>(
+      data, size, m, "RobotState_",
+      [](const wire::RobotState_& w) { return dds::from_wire(w, grid()); });
+  if (!d) return;
   const dds::RobotStatus& s = *d;
   FUZZ_CHECK(s.robot >= 0 && s.robot < limits::kMaxRobots, "robot id in [0, kMaxRobots)");
   if (s.on_grid())
@@ -93,13 +102,10 @@ void robot_state(const uint8_t* data, size_t size) {
 
 void assignment(const uint8_t* data, size_t size) {
   wire::Assignment_ m = dds::to_wire(dds::Assignment{.robot = 1, .sequence = 2}, grid());
-  const bool decoded = deserialize<wire::Assignment_PubSubType>(data, size, m);
-  const auto d = dds::from_wire(m, grid());
-  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
-  if (!d) {
-    FUZZ_CHECK(refused_as(d.error(), "Assignment_"), "a refusal names the type");
-    return;
-  }
+  const auto d = accept<wire::Assignment_PubSubType>(
+      data, size, m, "Assignment_",
+      [](const wire::Assignment_& w) { return dds::from_wire(w, grid()); });
+  if (!d) return;
   const dds::Assignment& a = *d;
   FUZZ_CHECK(a.robot >= 0 && a.robot < limits::kMaxRobots, "robot id in [0, kMaxRobots)");
   FUZZ_CHECK(a.sequence >= 1, "sequence numbers start at 1");
@@ -113,13 +119,10 @@ void assignment(const uint8_t* data, size_t size) {
 
 void action_result(const uint8_t* data, size_t size) {
   wire::ActionResult_ m = dds::to_wire(dds::ActionResult{.robot = 1, .sequence = 2}, grid());
-  const bool decoded = deserialize<wire::ActionResult_PubSubType>(data, size, m);
-  const auto d = dds::from_wire(m, grid());
-  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
-  if (!d) {
-    FUZZ_CHECK(refused_as(d.error(), "ActionResult_"), "a refusal names the type");
-    return;
-  }
+  const auto d = accept<wire::ActionResult_PubSubType>(
+      data, size, m, "ActionResult_",
+      [](const wire::ActionResult_& w) { return dds::from_wire(w, grid()); });
+  if (!d) return;
   const dds::ActionResult& r = *d;
   FUZZ_CHECK(r.robot >= 0 && r.robot < limits::kMaxRobots, "robot id in [0, kMaxRobots)");
   FUZZ_CHECK(r.sequence >= 1, "sequence numbers start at 1");
@@ -131,13 +134,10 @@ void action_result(const uint8_t* data, size_t size) {
 
 void build_progress(const uint8_t* data, size_t size) {
   wire::BuildProgress_ m = dds::to_wire(dds::BuildProgress{});
-  const bool decoded = deserialize<wire::BuildProgress_PubSubType>(data, size, m);
-  const auto d = dds::from_wire(m);
-  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
-  if (!d) {
-    FUZZ_CHECK(refused_as(d.error(), "BuildProgress_"), "a refusal names the type");
-    return;
-  }
+  const auto d = accept<wire::BuildProgress_PubSubType>(
+      data, size, m, "BuildProgress_",
+      [](const wire::BuildProgress_& w) { return dds::from_wire(w); });
+  if (!d) return;
   const dds::BuildProgress& p = *d;
   FUZZ_CHECK(p.coordinator >= 0, "coordinator ids are not negative");
   FUZZ_CHECK(p.operations_total >= 0 && p.operations_total <= limits::kMaxPlanActions,
@@ -156,13 +156,10 @@ void build_progress(const uint8_t* data, size_t size) {
 /// exactly one keeps the domain.
 void coordinator_presence(const uint8_t* data, size_t size) {
   wire::CoordinatorPresence_ m = dds::to_wire(dds::CoordinatorPresence{});
-  const bool decoded = deserialize<wire::CoordinatorPresence_PubSubType>(data, size, m);
-  const auto d = dds::from_wire(m);
-  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
-  if (!d) {
-    FUZZ_CHECK(refused_as(d.error(), "CoordinatorPresence_"), "a refusal names the type");
-    return;
-  }
+  const auto d = accept<wire::CoordinatorPresence_PubSubType>(
+      data, size, m, "CoordinatorPresence_",
+      [](const wire::CoordinatorPresence_& w) { return dds::from_wire(w); });
+  if (!d) return;
   const dds::CoordinatorPresence& p = *d;
   FUZZ_CHECK(p.instance != 0, "instance ids are never 0");
   FUZZ_CHECK(p.started_ns >= 0 && p.coordinator >= 0 && p.pid >= 0,
@@ -238,13 +235,9 @@ void world_state(const uint8_t* data, size_t size) {
   dds::WorldSnapshot start;
   start.heights = fuzz::fixture_plan().start();
   wire::WorldState_ m = dds::to_wire(start);
-  const bool decoded = deserialize<wire::WorldState_PubSubType>(data, size, m);
-  const auto d = dds::from_wire(m);
-  FUZZ_CHECK(decoded || !d, "a payload that did not decode is refused");
-  if (!d) {
-    FUZZ_CHECK(refused_as(d.error(), "WorldState_"), "a refusal names the type");
-    return;
-  }
+  const auto d = accept<wire::WorldState_PubSubType>(
+      data, size, m, "WorldState_", [](const wire::WorldState_& w) { return dds::from_wire(w); });
+  if (!d) return;
   const dds::WorldSnapshot& w = *d;
   const Grid g = grid_of(w.heights);
   FUZZ_CHECK(w.world >= 0, "world ids are not negative");
