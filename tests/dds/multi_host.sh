@@ -27,7 +27,10 @@ trap cleanup EXIT
 
 skip() { echo "SKIPPED: $*"; exit 77; }
 command -v ip > /dev/null || skip "no ip(8) on this machine"
-command -v fastdds > /dev/null || skip "no fastdds tool (the discovery server) on this machine"
+# The server binary itself, not the fastdds wrapper: that is a Python
+# script whose child server outlived the wrapper's kill, one per run.
+command -v fast-discovery-server > /dev/null ||
+  skip "no fast-discovery-server (fastdds-tools) on this machine"
 ip netns add "$ns_a" 2> "$dir/netns.err" || skip "cannot make network namespaces: $(cat "$dir/netns.err")"
 ip netns add "$ns_b" || skip "cannot make a second network namespace"
 ip link add "$veth_a" type veth peer name "$veth_b" 2> "$dir/veth.err" ||
@@ -46,7 +49,7 @@ sed "s/<address>127.0.0.1<\/address>/<address>$subnet.1<\/address>/" \
 common=(--profile "$dir/client.xml" --max-seconds 90)
 input=$data/stepped_pyramid.txt
 
-ip netns exec "$ns_a" fastdds discovery --server-id 0 --ip-address "$subnet.1" --port 11811 \
+ip netns exec "$ns_a" fast-discovery-server --server-id 0 --ip-address "$subnet.1" --port 11811 \
   > "$dir/server.log" 2>&1 &
 pids+=($!)
 sleep 1

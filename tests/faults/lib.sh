@@ -191,10 +191,13 @@ link_stats() {
 # A discovery server in namespace A and the client profile pointing at it
 # (deploy/profiles/discovery-client.xml): no multicast across the link.
 discovery_server() {
-  command -v fastdds > /dev/null || skip "no fastdds tool (the discovery server) on this machine"
+  # The server binary itself, not the fastdds wrapper: that is a Python
+  # script whose child server outlived the wrapper's kill, one per run.
+  command -v fast-discovery-server > /dev/null ||
+    skip "no fast-discovery-server (fastdds-tools) on this machine"
   sed "s/<address>127.0.0.1<\/address>/<address>$subnet.1<\/address>/" \
     "$profiles/discovery-client.xml" > "$dir/client.xml"
-  ip netns exec "$ns_a" fastdds discovery --server-id 0 --ip-address "$subnet.1" --port 11811 \
+  ip netns exec "$ns_a" fast-discovery-server --server-id 0 --ip-address "$subnet.1" --port 11811 \
     > "$dir/server.log" 2>&1 &
   pids+=($!)
   sleep 1
