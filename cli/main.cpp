@@ -385,18 +385,19 @@ int run_sim(SimArgs args, bool tree_given) {
   };
   print_summary(
       out,
-      fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
-                  "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
-                  "critical_path={} "
-                  "reassignments={} resumptions={} quiet_waits={} convoys={} order={} "
-                  "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
-                  res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
-                  res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), res.uncongested,
-                  solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
-                  res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
-                  res.stats.quiet_waits, res.stats.convoys,
-                  res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
-                  res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
+      fmt::format(
+          "robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
+          "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
+          "critical_path={} "
+          "reassignments={} resumptions={} quiet_waits={} convoys={} order={} candidates={} "
+          "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
+          res.schedule.robots, plan.tree, res.operations, res.schedule.makespan, res.lower_bound,
+          ratio(res.schedule.makespan, res.lower_bound), res.uncongested, solo_makespan,
+          ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
+          res.critical_path_ticks, res.stats.reassignments, res.resumptions, res.stats.quiet_waits,
+          res.stats.convoys, res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
+          res.candidates, res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
+          checked),
       args.json);
   return 0;
 }
@@ -540,7 +541,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   simc->add_option("--order", sim_args.order,
                    "Ready tasks by critical-path urgency, by layers (adds lowest first, removes "
-                   "highest first), or faster: simulate both, keep the shorter")
+                   "highest first), or faster: simulate both, each with 4 candidate tasks per "
+                   "free robot and with 1, and keep the shortest")
       ->check(CLI::IsMember({"urgency", "layers", "faster"}))
       ->capture_default_str();
   simc->add_option("-o,--output", sim_args.output,

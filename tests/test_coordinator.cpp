@@ -3,7 +3,9 @@
 // deadlock, and departures that lose nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <vector>
 
 #include "support/Matrices.hpp"
 #include "termes/coordinator/Reservations.hpp"
@@ -62,23 +64,32 @@ TEST(Coordinator, OneRobotIsNoSlowerThanThePlansOwnWalks) {
   }
 }
 
-TEST(Coordinator, TheFasterOrderKeepsTheShorterOfBoth) {
+TEST(Coordinator, TheFasterOrderKeepsTheShortestOfThePortfolio) {
   const HeightMap input =
       read_structure((std::filesystem::path(TERMES_DATA_DIR) / "giza.txt").string());
   const Plan plan = planner::make_plan(input);
   const auto urgency =
       run_checked(plan, {.robots = 8, .order = sim::TaskOrder::Urgency}, "giza urgency");
   const auto layers = run_checked(plan, {.robots = 8, .order = sim::TaskOrder::Layers}, "layers");
+  sim::SimOptions single{.robots = 8, .order = sim::TaskOrder::Urgency};
+  single.coordinator.candidates = 1;
+  const auto urgency1 = run_checked(plan, single, "urgency, one candidate");
+  single.order = sim::TaskOrder::Layers;
+  const auto layers1 = run_checked(plan, single, "layers, one candidate");
   const auto faster = run_checked(plan, {.robots = 8, .order = sim::TaskOrder::Faster}, "faster");
   EXPECT_EQ(urgency.order, sim::TaskOrder::Urgency);
   EXPECT_EQ(layers.order, sim::TaskOrder::Layers);
-  EXPECT_EQ(faster.schedule.makespan,
-            std::min(urgency.schedule.makespan, layers.schedule.makespan));
-  EXPECT_EQ(faster.order, layers.schedule.makespan < urgency.schedule.makespan
-                              ? sim::TaskOrder::Layers
-                              : sim::TaskOrder::Urgency);
-  // The orders really differ here: Giza's rmst plan only adds.
+  EXPECT_EQ(layers1.candidates, 1);
+  const std::vector<const sim::SimResult*> all = {&urgency, &layers, &urgency1, &layers1};
+  const auto* best = *std::min_element(all.begin(), all.end(), [](const auto* a, const auto* b) {
+    return a->schedule.makespan < b->schedule.makespan;
+  });
+  EXPECT_EQ(faster.schedule.makespan, best->schedule.makespan);
+  EXPECT_EQ(faster.order, best->order);
+  EXPECT_EQ(faster.candidates, best->candidates);
+  // The policies really differ here: Giza's rmst plan only adds.
   EXPECT_NE(urgency.schedule.makespan, layers.schedule.makespan);
+  EXPECT_NE(urgency.schedule.makespan, urgency1.schedule.makespan);
 }
 
 TEST(Coordinator, MoreRobotsFinishSoonerOnAWideStructure) {

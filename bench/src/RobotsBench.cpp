@@ -71,7 +71,8 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
 
   fmt::print(out,
              "Robots: the rmst plan (phase offsets) executed by K robots, each schedule the "
-             "shorter of the two task orders (urgency, layers). speed-up = "
+             "shortest of four coordinator policies: task order urgency or layers, with 4 "
+             "candidate tasks per free robot or 1 (column order). speed-up = "
              "makespan(1)/makespan(K); LB = max(longest chain of actions on one cell, "
              "ceil(sum of shortest conceivable trips / K)); uncongested = the same DAG "
              "list-scheduled with every trip at its shortest and no robot ever waiting for "
@@ -142,7 +143,9 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
           inst.name, plan.operations(), res.plan_ticks, k, m, res.lower_bound, ratio,
           res.uncongested,
           static_cast<double>(m) / static_cast<double>(std::max<int64_t>(res.uncongested, 1)),
-          speedup, speedup / k, res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
+          speedup, speedup / k,
+          fmt::format("{} {}", res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
+                      res.candidates),
           res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
           options.check ? (r.legal ? "yes" : "NO") : "unchecked");
     }

@@ -108,6 +108,7 @@ SimResult simulate_once(const Plan& plan, const SimOptions& options) {
     res.median_planning_tick_seconds = median(planning_seconds);
   }
   res.order = options.coordinator.layered ? TaskOrder::Layers : TaskOrder::Urgency;
+  res.candidates = options.coordinator.candidates;
   return res;
 }
 }  // namespace
@@ -121,9 +122,21 @@ SimResult simulate(const Plan& plan, const SimOptions& options) {
     case TaskOrder::Layers: return simulate_once(plan, layers);
     case TaskOrder::Faster: break;
   }
-  SimResult a = simulate_once(plan, urgency);
-  SimResult b = simulate_once(plan, layers);
-  return std::move(b.schedule.makespan < a.schedule.makespan ? b : a);
+  // The portfolio, in order of preference on ties: both orders with the
+  // given candidate count, then with a single candidate.
+  std::vector<SimOptions> portfolio = {urgency, layers};
+  if (options.coordinator.candidates != 1) {
+    for (SimOptions o : {urgency, layers}) {
+      o.coordinator.candidates = 1;
+      portfolio.push_back(o);
+    }
+  }
+  SimResult best = simulate_once(plan, portfolio.front());
+  for (size_t i = 1; i < portfolio.size(); ++i) {
+    SimResult r = simulate_once(plan, portfolio[i]);
+    if (r.schedule.makespan < best.schedule.makespan) best = std::move(r);
+  }
+  return best;
 }
 
 }  // namespace termes::sim

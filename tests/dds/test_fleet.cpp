@@ -163,20 +163,16 @@ TEST(Fleet, EightAgentProcessesBuildTheTajMahal) {
 }
 
 /// --order faster, the default: the coordinator simulates the plan with
-/// the team it expects in both task orders and runs the shorter, as termes
-/// sim does. Giza's rmst plan only adds, and with 8 robots going by layers
-/// is the shorter (README, task order); the simulated makespans it logs
-/// must be the ones the coordinator core gives here, in plain C++.
+/// the team it expects under termes sim's portfolio of policies and runs
+/// the shortest. Giza's rmst plan only adds, and with 8 robots going by
+/// layers wins (README, task order); the policy and makespan it logs must
+/// be the ones the simulator gives here, in plain C++.
 TEST(Fleet, TheCoordinatorRunsTheFasterTaskOrderForItsTeam) {
   const std::string input = kData + "/giza.txt";
   const Expected want = expected(input);
   const Plan plan = planner::make_plan(read_structure(input));
-  sim::SimOptions o{.robots = 8};
-  o.order = sim::TaskOrder::Urgency;
-  const int64_t urgency = sim::simulate(plan, o).schedule.makespan;
-  o.order = sim::TaskOrder::Layers;
-  const int64_t layers = sim::simulate(plan, o).schedule.makespan;
-  ASSERT_LT(layers, urgency) << "the test needs an instance where layers win";
+  const sim::SimResult best = sim::simulate(plan, {.robots = 8});
+  ASSERT_EQ(best.order, sim::TaskOrder::Layers) << "the test needs an instance where layers win";
 
   Fleet fleet("order", 28, input);
   NodeProcess& world = fleet.world();
@@ -185,10 +181,12 @@ TEST(Fleet, TheCoordinatorRunsTheFasterTaskOrderForItsTeam) {
       fleet.start("coordinator", {"coordinator", input, "--expect-robots", "8"});
   ASSERT_EQ(coordinator.wait_for(100s), 0) << coordinator.err();
   EXPECT_NE(coordinator.err().find(fmt::format(
-                "task order layers (simulated with 8 robots: urgency {} ticks, layers {})", urgency,
-                layers)),
+                "task order layers with {} candidate tasks (the shortest simulated with 8 "
+                "robots: {} ticks)",
+                best.candidates, best.schedule.makespan)),
             std::string::npos)
       << coordinator.err();
+  EXPECT_EQ(summary_value(coordinator.out(), "candidates"), std::to_string(best.candidates));
   EXPECT_EQ(summary_value(coordinator.out(), "order"), "layers");
   EXPECT_EQ(summary_value(coordinator.out(), "operations"), std::to_string(want.operations));
   expect_built(fleet, world, want, true);

@@ -444,33 +444,31 @@ class CoordinatorNode {
   coordinator::BuildOptions build_options() const {
     coordinator::BuildOptions o{.tasks = options_.tasks};
     o.coordinator.layered = layered_;
+    o.coordinator.candidates = candidates_;
     return o;
   }
 
   /// --order faster: simulates the whole plan with the team there is (or
-  /// the one expected, if larger) in both task orders and keeps the shorter,
-  /// as termes sim does. Robots that join later do not change the choice.
-  /// A coordinator that resumes a build decides on the whole plan as well,
-  /// so that it picks what the first one would have. True if the order
-  /// differs from the one the build was made with.
+  /// the one expected, if larger) under termes sim's portfolio of task
+  /// orders and candidate counts, and runs the shortest. Robots that join
+  /// later do not change the choice. A coordinator that resumes a build
+  /// decides on the whole plan as well, so that it picks what the first one
+  /// would have. True if the policy differs from the build's.
   bool choose_order(int32_t team) {
-    const bool before = layered_;
+    const auto before = std::pair(layered_, candidates_);
     if (options_.order != sim::TaskOrder::Faster) {
       layered_ = options_.order == sim::TaskOrder::Layers;
-      return layered_ != before;
+      return std::pair(layered_, candidates_) != before;
     }
     const int32_t k = std::max({team, options_.expect_robots, 1});
-    sim::SimOptions o{.robots = k, .tasks = options_.tasks};
-    o.order = sim::TaskOrder::Urgency;
-    const int64_t urgency = sim::simulate(plan_, o).schedule.makespan;
-    o.order = sim::TaskOrder::Layers;
-    const int64_t layers = sim::simulate(plan_, o).schedule.makespan;
-    layered_ = layers < urgency;
+    const sim::SimResult r = sim::simulate(plan_, {.robots = k, .tasks = options_.tasks});
+    layered_ = r.order == sim::TaskOrder::Layers;
+    candidates_ = r.candidates;
     fmt::print(stderr,
-               "termes coordinator: task order {} (simulated with {} robots: urgency {} ticks, "
-               "layers {})\n",
-               layered_ ? "layers" : "urgency", k, urgency, layers);
-    return layered_ != before;
+               "termes coordinator: task order {} with {} candidate tasks (the shortest "
+               "simulated with {} robots: {} ticks)\n",
+               layered_ ? "layers" : "urgency", candidates_, k, r.schedule.makespan);
+    return std::pair(layered_, candidates_) != before;
   }
 
   /// For a restarted coordinator: the plan's actions that have not
@@ -1061,7 +1059,8 @@ class CoordinatorNode {
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
         "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
         "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f} refused_samples={} "
-        "undecodable_samples={} resent_assignments={} stale_acknowledgements={} order={}\n",
+        "undecodable_samples={} resent_assignments={} stale_acknowledgements={} order={} "
+        "candidates={}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
         reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
@@ -1069,7 +1068,7 @@ class CoordinatorNode {
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()),
         refused_, dds::undecodable_samples().load(), resent_, stale_acks_,
-        layered_ ? "layers" : "urgency");
+        layered_ ? "layers" : "urgency", candidates_);
     std::fflush(stdout);
     return kExitBuilt;
   }
@@ -1085,6 +1084,7 @@ class CoordinatorNode {
   Plan plan_;
   std::unique_ptr<coordinator::Build> build_;
   bool layered_ = false;  ///< the task order (choose_order)
+  int32_t candidates_ = coordinator::CoordinatorOptions{}.candidates;
   dds::Participant participant_;
   dds::Wakeup wakeup_;
   dds::ReaderEvents world_events_;

@@ -25,17 +25,24 @@ struct TeamChange {
 enum class TaskOrder {
   Urgency,  ///< critical-path priority alone
   Layers,   ///< adds lowest first and removes highest first, then urgency
-  Faster,   ///< simulate both and keep the shorter schedule (urgency on ties)
+  /// Simulate a portfolio and keep the shortest schedule: both orders, each
+  /// with CoordinatorOptions::candidates and with a single candidate (a
+  /// free robot takes the most urgent ready task rather than the one whose
+  /// trip ends first). Ties go to the given candidate count, then to
+  /// urgency.
+  Faster,
 };
 
 /// What to simulate.
 struct SimOptions {
   int32_t robots = 1;
   planner::TaskGraphOptions tasks;
-  /// Overrides coordinator.layered. Layers keep Giza's rmst trips short
-  /// (one robot 6343 -> 5810 ticks) but cost up to 22 % where the critical
-  /// path matters more (Eiffel, row-by-row tree, 3 robots), so by default
-  /// both are simulated.
+  /// Overrides coordinator.layered (and, for Faster, candidates). Layers
+  /// keep Giza's rmst trips short (one robot 6343 -> 5810 ticks) but cost up
+  /// to 22 % where the critical path matters more (Eiffel, row-by-row tree,
+  /// 3 robots), and a single candidate is 2 % faster on Empire State and
+  /// Disney Hall with 8 robots but 10 % slower on Giza, so by default the
+  /// portfolio is simulated.
   TaskOrder order = TaskOrder::Faster;
   coordinator::CoordinatorOptions coordinator;
   std::vector<TeamChange> changes;  ///< applied before their tick
@@ -57,6 +64,7 @@ struct SimResult {
   coordinator::CoordinatorStats stats;
   int64_t resumptions = 0;               ///< coordinator restarts the build resumed from
   TaskOrder order = TaskOrder::Urgency;  ///< the order this schedule was made with
+  int32_t candidates = 0;                ///< and CoordinatorOptions::candidates
   /// Coordinator time per tick: over every tick, and over the ticks in
   /// which it planned at least one trip (the others cost next to nothing).
   double median_tick_seconds = 0;
