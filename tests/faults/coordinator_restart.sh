@@ -30,14 +30,8 @@ for i in 1 2; do
   wait_log "$log" "resuming at world tick" 20 || die "coordinator $((i + 1)) did not resume"
   grep -q "actions are done" "$log" || die "coordinator $((i + 1)) did not go on with the plan's own remaining actions"
   # Resumed: the first action the world applies after the restart.
-  end=$(($(now_ms) + 20000))
-  first=
-  while [ -z "$first" ]; do
-    first=$(awk -v r="$restarted" '$4 != "drop" && $8 > r { print $8; exit }' "$dir/world.json.journal")
-    [ -n "$first" ] || [ "$(now_ms)" -lt $end ] || die "nothing happened after restart $i"
-    [ -n "$first" ] || sleep 0.05
-  done
-  resume+=("$(secs "$restarted" "$first")")
+  first_action_after "$restarted" "restart $i"
+  resume+=("$resumed_s")
 done
 wait "$coordinator_pid"
 status=$?

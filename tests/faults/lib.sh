@@ -128,6 +128,19 @@ stamp_of() { grep -E "$2" "$1" 2> /dev/null | head -1 | cut -d' ' -f1; }
 value_of() { grep -o "\b$2=[^ ]*" "$1" | head -1 | cut -d= -f2; }
 # Seconds with three decimals between two ms stamps.
 secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", (b - a) / 1000 }'; }
+# Sets resumed_s to the seconds from wall time $1 (ms) to the first action
+# the world's journal records after it; dies, naming $2, if none comes
+# within 20 s. (A variable, not output: die must end the script itself.)
+first_action_after() {
+  local from=$1 what=$2 end first=
+  end=$(($(now_ms) + 20000))
+  while [ -z "$first" ]; do
+    first=$(awk -v r="$from" '$4 != "drop" && $8 > r { print $8; exit }' "$dir/world.json.journal")
+    [ -n "$first" ] || [ "$(now_ms)" -lt $end ] || die "nothing happened after $what"
+    [ -n "$first" ] || sleep 0.05
+  done
+  resumed_s=$(secs "$from" "$first")
+}
 
 # The plan's operations for INPUT, from the planner (the coordinator plans
 # the same way by default).

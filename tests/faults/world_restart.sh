@@ -30,14 +30,8 @@ for i in 1 2; do
   start world - world "$input" --state "$dir/world.json" "${common[@]}"
   world_pid=$last_pid
   wait_log "$dir/world.err" "resumed from" 10 || die "world $((i + 1)) did not resume from its state"
-  end=$(($(now_ms) + 20000))
-  first=
-  while [ -z "$first" ]; do
-    first=$(awk -v r="$restarted" '$4 != "drop" && $8 > r { print $8; exit }' "$dir/world.json.journal")
-    [ -n "$first" ] || [ "$(now_ms)" -lt $end ] || die "nothing happened after restart $i"
-    [ -n "$first" ] || sleep 0.05
-  done
-  resume+=("$(secs "$restarted" "$first")")
+  first_action_after "$restarted" "restart $i"
+  resume+=("$resumed_s")
 done
 wait "$coordinator_pid"
 status=$?
