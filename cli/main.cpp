@@ -28,6 +28,7 @@
 #include "termes/planner/LowerBounds.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
+#include "termes/planner/TrimmedWorkspace.hpp"
 #include "termes/render/Render.hpp"
 #include "termes/sim/MakespanObjective.hpp"
 #include "termes/sim/PlanChecker.hpp"
@@ -184,12 +185,13 @@ int run_plan(const PlanArgs& args) {
                                                               static_cast<double>(plan.lower_bound))
                                   : (plan.operations() ? "inf" : "1.000");
     auto& out = args.output == "-" ? std::cerr : std::cout;
-    print_summary(out,
-                  fmt::format("tree={} operations={} adds={} removes={} lower_bound={} ratio={} "
-                              "time_ms={:.3f} checked={}",
-                              plan.tree, plan.operations(), plan.adds(), plan.removes(),
-                              plan.lower_bound, ratio, ms, checked),
-                  args.json);
+    print_summary(
+        out,
+        fmt::format("tree={} operations={} adds={} removes={} lower_bound={} ratio={} "
+                    "workspace={}x{} time_ms={:.3f} checked={}",
+                    plan.tree, plan.operations(), plan.adds(), plan.removes(), plan.lower_bound,
+                    ratio, plan.workspace.rows, plan.workspace.cols, ms, checked),
+        args.json);
     out << reuse_line;
     if (report.search)
       fmt::print(
@@ -326,6 +328,15 @@ int run_sim(SimArgs args, bool tree_given) {
     plan = read_plan(args.input);
     const auto verdict = sim::check_plan(plan);
     if (!verdict.ok()) throw InputError(args.input, "the plan is illegal: " + verdict.message());
+    if (args.planner.trim) {
+      plan = planner::trim_workspace(plan);
+      const auto trimmed = sim::check_plan(plan);
+      if (!trimmed.ok()) {
+        fmt::print(stderr, "termes: internal error: the trimmed plan is illegal: {}\n",
+                   trimmed.message());
+        return 3;
+      }
+    }
   } else {
     const HeightMap input = read_structure(args.input);
     if (args.objective == "makespan") {
@@ -481,6 +492,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan->add_option("--from", plan_args.from,
                    "Reconfigure: start from this structure (same size) instead of empty");
+  plan->add_flag("--trim", plan_args.options.trim,
+                 "Shrink the workspace to the cells the plan uses and a ring of ground around "
+                 "them: the reservoir comes closer, walks get shorter, the actions stay");
   plan->add_flag("--reuse", plan_args.reuse,
                  "Carry removed blocks straight to the next drop-off where that is shorter");
   plan->add_option("--reservoir", plan_args.reservoir,
@@ -554,6 +568,8 @@ int main(int argc, char** argv) {
   simc->add_option("--restart", sim_args.restart,
                    "TICK - the coordinator restarts at TICK and resumes from the world as it is")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  simc->add_flag("--trim", sim_args.planner.trim,
+                 "Run the plan on the smallest workspace that holds it (see termes plan --trim)");
   simc->add_flag("--no-check", sim_args.no_check, "Skip the independent schedule checker");
   simc->add_flag("-q,--quiet", sim_args.quiet, "Do not print the summary line");
   simc->add_flag("--json", sim_args.json, "Print the summary as one JSON object");
@@ -818,6 +834,9 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "termes: error: out of memory\n");
     return kExitBadInput;
+  } catch (const std::exception& e) {  // a bug of ours, never the user's input
+    fmt::print(stderr, "termes: internal error: {}\n", e.what());
+    return 3;
   }
   return 0;
 }

@@ -16,6 +16,7 @@ add_library(termes_planner
   src/TowerByTower.cpp
   src/TreeSearch.cpp
   src/TreeKind.cpp
+  src/TrimmedWorkspace.cpp
   src/Workspace.cpp)
 add_library(termes::planner ALIAS termes_planner)
 target_include_directories(termes_planner PUBLIC include)

@@ -17,6 +17,7 @@ add_executable(termes_tests
   test_schedule_file.cpp
   test_task_graph.cpp
   test_uncongested_schedule.cpp
+  test_trimmed_workspace.cpp
   test_coordinator.cpp
   test_world_model.cpp
   test_schedule_checker.cpp)

@@ -8,6 +8,7 @@
 #include "termes/planner/RootedTree.hpp"
 #include "termes/planner/SpanningTrees.hpp"
 #include "termes/planner/TowerByTower.hpp"
+#include "termes/planner/TrimmedWorkspace.hpp"
 
 namespace termes::planner {
 
@@ -59,7 +60,7 @@ Plan make_plan(const HeightMap& input, const PlannerOptions& options, PlanReport
   plan.row_offset = ws.row_offset;
   plan.col_offset = ws.col_offset;
   plan.lower_bound = lower_bounds(input).best();
-  return plan;
+  return options.trim ? trim_workspace(plan) : plan;
 }
 
 }  // namespace termes::planner

@@ -7,6 +7,7 @@
 #include "termes/core/InputError.hpp"
 #include "termes/planner/BlockReuse.hpp"
 #include "termes/planner/TowerByTower.hpp"
+#include "termes/planner/TrimmedWorkspace.hpp"
 
 namespace termes::planner {
 
@@ -79,7 +80,7 @@ Plan plan_reconfiguration(const HeightMap& initial, const HeightMap& goal,
   plan.row_offset = padded.row_offset;
   plan.col_offset = padded.col_offset;
   cancel_inverse_pairs(plan);  // where the two structures agree, the junction cancels out
-  return plan;
+  return options.trim ? trim_workspace(plan) : plan;
 }
 
 Plan plan_resumption(const Plan& original, const HeightMap& current,

@@ -212,7 +212,7 @@ expect_bad_input "sim when every robot leaves" sim "$TAJ" -k 1 --leave 0:0 -- \
 
 # --- summaries for scripts ---------------------------------------------------
 run plan "$GIZA" --json
-check "plan --json prints one JSON object" grep -qx '{"tree":"rmst","operations":680,"adds":680,"removes":0,"lower_bound":680,"ratio":1.000,"time_ms":[0-9.]*,"checked":"yes"}' "$TMP/out"
+check "plan --json prints one JSON object" grep -qx '{"tree":"rmst","operations":680,"adds":680,"removes":0,"lower_bound":680,"ratio":1.000,"workspace":"15x15","time_ms":[0-9.]*,"checked":"yes"}' "$TMP/out"
 run plan "$GIZA" --tree search --time-limit 1
 check "no progress line when stderr is not a terminal" [ ! -s "$TMP/err" ]
 run sim "$TAJ" -k 2 --json
@@ -310,6 +310,17 @@ run plan "$DATA/eiffel.txt" --reuse -o "$TMP/reuse.json"
 check "--reuse reports trips and distance" grep -q '^reuse: carried=[0-9]* trips=[0-9]*->[0-9]* distance=' "$TMP/out"
 run check "$TMP/reuse.json"
 check "a plan with carried blocks passes check" [ "$rc" -eq 0 ]
+run plan "$DATA/eiffel.txt" --trim -o "$TMP/trim.json"
+check "--trim cuts Eiffel's 29x29 workspace to what the rmst ramps use" grep -q 'operations=389 .*workspace=18x9 ' "$TMP/out"
+run check "$TMP/trim.json"
+check "the trimmed plan passes check" [ "$rc" -eq 0 ]
+run plan "$DATA/eiffel.txt" -q -o "$TMP/padded.json"
+run sim "$TMP/padded.json" -k 2 --trim
+trimmed_makespan=$(grep -o ' makespan=[0-9]*' "$TMP/out" | cut -d= -f2)
+run sim "$TMP/padded.json" -k 2
+padded_makespan=$(grep -o ' makespan=[0-9]*' "$TMP/out" | cut -d= -f2)
+check "sim --trim trims a plan file too, and the team finishes sooner" \
+  [ -n "$trimmed_makespan" ] && [ "${trimmed_makespan:-0}" -lt "${padded_makespan:-0}" ]
 expect_bad_input "--reservoir too small" plan "$DATA/eiffel.txt" --reservoir 3 -- "--reservoir: 3 blocks are too few"
 run plan "$DATA/giza.txt" --from "$DATA/giza.txt" -o "$TMP/same.json"
 check "reconfiguring a structure into itself costs 0" grep -q 'operations=0 ' "$TMP/out"

@@ -17,6 +17,9 @@ struct PlannerOptions {
   TreeKind tree = TreeKind::Rmst;
   InnerLoopOptions inner;  ///< phase offsets by default; InnerLoop::Paper reproduces Algorithm 3
   SearchOptions search;    ///< used by TreeKind::Search
+  /// Hand back the plan on the smallest workspace that holds it
+  /// (trim_workspace): shorter walks, the same actions.
+  bool trim = false;
 };
 
 /// What make_plan() found besides the plan.
