@@ -475,5 +475,21 @@ TEST(Coordinator, ARestartMidConvoyStrandsNobody) {
   EXPECT_EQ(r.resumptions, static_cast<int64_t>(opts.changes.size()));
 }
 
+TEST(Coordinator, ARestartFreesRobotsParkedBehindOthersOnAWindingRamp) {
+  // On a trimmed workspace the ramps wind close to the boundary, so the
+  // robot nearest the boundary can be the one behind another in its lane.
+  // It used to be declared stranded; now it goes once the one in front has.
+  // Tick 800 of Empire State with 4 robots is such a restart.
+  const Plan plan = planner::make_plan(
+      read_structure(std::string(TERMES_DATA_DIR) + "/empire_state.txt"), {.trim = true});
+  sim::SimOptions opts{.robots = 4};
+  opts.changes.push_back({800, Kind::Restart});
+  run_checked(plan, opts, "empire state, trimmed, restart at 800");
+  sim::SimOptions many{.robots = 4};
+  for (int64_t t = 50; t < 1700; t += 50) many.changes.push_back({t, Kind::Restart});
+  const auto r = run_checked(plan, many, "empire state, trimmed, restarts every 50 ticks");
+  EXPECT_EQ(r.resumptions, static_cast<int64_t>(many.changes.size()));
+}
+
 }  // namespace
 }  // namespace termes

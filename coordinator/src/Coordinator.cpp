@@ -52,30 +52,43 @@ void Coordinator::evacuate_parked() {
     return std::min({g.row(c), g.col(c), g.rows - 1 - g.row(c), g.cols - 1 - g.col(c)});
   };
   // Closest to the boundary first: in a lane, the robot in front goes first.
+  // Distance to the boundary is not distance along a winding ramp, though:
+  // a robot stuck behind another parked one can go once that one has, so
+  // pass over the rest again while anybody got out.
   std::stable_sort(order.begin(), order.end(),
                    [&](int32_t a, int32_t b) { return depth(a) < depth(b); });
-  for (int32_t k : order) {
-    Robot& r = robots_[k];
-    const int32_t cell = r.parked_on;
-    table_.unpark(cell);
-    TripRequest req{k, Op::Add, cell, now_, cell};
-    auto planned = plan_trip(table_, req, options_.max_expansions);
-    if (!planned || planned->waited_for_quiet) {
-      // Try again next tick, when the others have moved; with nobody else
-      // moving and no way out, it is stuck for good.
-      table_.park(k, cell);
-      if (!planned && table_.quiet_from() <= now_)
-        throw std::runtime_error("coordinator: a robot is stranded on the grid with no way out");
-      continue;
+  bool walled_in = false;
+  for (bool progress = true; progress && !order.empty();) {
+    progress = false;
+    walled_in = false;
+    std::vector<int32_t> stuck;
+    for (int32_t k : order) {
+      Robot& r = robots_[k];
+      const int32_t cell = r.parked_on;
+      table_.unpark(cell);
+      TripRequest req{k, Op::Add, cell, now_, cell};
+      auto planned = plan_trip(table_, req, options_.max_expansions);
+      if (!planned || planned->waited_for_quiet) {
+        // Try again after the others, or next tick, when they have moved.
+        table_.park(k, cell);
+        walled_in = walled_in || !planned;
+        stuck.push_back(k);
+        continue;
+      }
+      reserve_trip(table_, k, *planned, now_, cell);
+      stats_.expansions += planned->expansions;
+      stats_.evacuations++;
+      r.parked_on = kNobody;
+      r.events.assign(planned->events.begin(), planned->events.end());
+      r.act_tick = -1;  // no block action: never a convoy's leader
+      r.free_from = planned->end;
+      progress = true;
     }
-    reserve_trip(table_, k, *planned, now_, cell);
-    stats_.expansions += planned->expansions;
-    stats_.evacuations++;
-    r.parked_on = kNobody;
-    r.events.assign(planned->events.begin(), planned->events.end());
-    r.act_tick = -1;  // no block action: never a convoy's leader
-    r.free_from = planned->end;
+    order = std::move(stuck);
   }
+  // With nobody else moving and no way out, it is stuck for good.
+  if (walled_in && table_.quiet_from() <= now_)
+    throw std::runtime_error("coordinator: a robot is stranded on the grid with no way out");
 }
 
 void Coordinator::remove_robot(int32_t robot) {
