@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "termes/core/InputError.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/BlockReuse.hpp"
@@ -139,6 +140,54 @@ TEST(TrimmedWorkspace, TeamsBuildTrimmedPlansLegally) {
       EXPECT_EQ(res.schedule.workspace.rows, plan.workspace.rows);
     }
   }
+}
+
+TEST(TrimmedWorkspace, TrimmedBuildsResumeAfterRestarts) {
+  // A restart replans from the world as it stands (plan_resumption) when
+  // the rest of the plan does not replay. The default tree may have no room
+  // on a trimmed workspace for the ramps a state needs (seeds 20 and 21 here
+  // used to exit with "too close to the edge for a ramp"); the plan's own
+  // tree, or another, does.
+  int64_t resumed = 0;
+  for (uint64_t seed : {3, 7, 20, 21}) {
+    const Plan plan =
+        make_plan(random_structure(8, 8, 9, 0.4, seed), {.tree = TreeKind::Rmst, .trim = true});
+    const int64_t makespan = sim::simulate(plan, {.robots = 4}).schedule.makespan;
+    sim::SimOptions opts{.robots = 4};
+    for (int64_t t = 20; t < makespan; t += 40)
+      opts.changes.push_back({t, sim::TeamChange::Kind::Restart});
+    sim::SimResult res;
+    ASSERT_NO_THROW(res = sim::simulate(plan, opts)) << "seed " << seed;
+    const auto check = sim::check_schedule(res.schedule);
+    EXPECT_TRUE(check.ok()) << "seed " << seed << ": " << check.message();
+    EXPECT_EQ(res.schedule.workspace.rows, plan.workspace.rows);
+    resumed += res.resumptions;
+  }
+  EXPECT_GT(resumed, 20);
+}
+
+TEST(Resumption, SaysWhichTowerHasNoRoomForItsRamp) {
+  // A 4-high tower on the middle row of a 3-row workspace: no tree has room
+  // for its ramp, and the error names the cell.
+  HeightMap row = HeightMap::Ones(1, 5);
+  row(0, 2) = 2;  // padded by one cell all round
+  const Plan plan = make_plan(row, {.tree = TreeKind::Rmst, .trim = true});
+  ASSERT_EQ(plan.workspace.rows, 3);
+  const int32_t r = plan.row_offset, c = plan.col_offset + 2;
+  ASSERT_EQ(r, 1);
+  HeightMap h = plan.target();
+  h(r, c) = 4;
+  try {
+    plan_resumption(plan, h);
+    ADD_FAILURE() << "a resumption without room for a ramp";
+  } catch (const InputError& e) {
+    const std::string expected = "cell (1, " + std::to_string(c) + ") is 4 high";
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+  // One block less, and a tree with room exists.
+  h(r, c) = 2;
+  const Plan rest = plan_resumption(plan, h);
+  EXPECT_TRUE(sim::check_plan(rest).ok()) << sim::check_plan(rest).message();
 }
 
 }  // namespace

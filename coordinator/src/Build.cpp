@@ -51,8 +51,13 @@ Plan Build::rest_of_work(const HeightMap& heights) const {
     if (t < 0 || t >= local_now) rest.actions.push_back(current_->actions[trip.action]);
   }
   if (sim::check_plan(rest).ok()) return rest;
-  // Otherwise plan afresh from what stands.
-  return planner::plan_resumption(plan_, heights, options_.replanning);
+  // Otherwise plan afresh from what stands. On a trimmed workspace that may
+  // take a tree other than the options' (plan_resumption), so check it.
+  Plan fresh = planner::plan_resumption(plan_, heights, options_.replanning);
+  const auto verdict = sim::check_plan(fresh);
+  if (!verdict.ok())
+    throw std::logic_error("build: the resumed plan is illegal: " + verdict.message());
+  return fresh;
 }
 
 void Build::resume(const HeightMap& heights,

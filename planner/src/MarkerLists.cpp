@@ -147,7 +147,7 @@ MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target,
   }
   for (int32_t v : m.of(tree.root()))
     if (v != 0)
-      throw std::logic_error(
+      throw NoRoomForRamps(
           "marker lists: the reservoir needs a non-zero marker; workspace too small");
   m.compute_activity(tree);
   return m;

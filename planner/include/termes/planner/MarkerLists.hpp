@@ -1,12 +1,19 @@
 #pragma once
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "termes/core/HeightMap.hpp"
 #include "termes/planner/RootedTree.hpp"
 
 namespace termes::planner {
+
+/// The workspace is too small for the tree: some tower's ramp would need a
+/// marker at S (Lemma 1 decays markers by one per step, and the path ran out).
+struct NoRoomForRamps : std::logic_error {
+  using std::logic_error::logic_error;
+};
 
 /// A child's marker list as its parent sees it: delayed by `shift` positions
 /// (an even number, so add phases stay aligned with add phases).
@@ -99,7 +106,7 @@ class MarkerLists {
 /// all its children keeps the relations, so in one global frame every node's
 /// list is its own list delayed by the sum of the delays on its path, and the
 /// proof of Theorem 1 applies verbatim. Delays only add zeros, so Lemma 1
-/// still keeps S's list at 0. Throws std::logic_error if S would need a
+/// still keeps S's list at 0. Throws NoRoomForRamps if S would need a
 /// non-zero marker, i.e. the workspace is too small for the tree.
 MarkerLists build_marker_lists(const RootedTree& tree, const HeightMap& target,
                                const InnerLoopOptions& options = {});
