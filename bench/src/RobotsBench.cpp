@@ -86,7 +86,7 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   // The progress line counts simulations: every team on every instance, the
   // tree choices and the task sizes.
   const std::vector<Instance> all = instances(options);
-  const double total = static_cast<double>(all.size() * kTeams.size() + 5 * kTreeTeams.size() + 5);
+  const double total = static_cast<double>(all.size() * kTeams.size() + 5 * kTreeTeams.size() + 10);
   double done = 0;
   ProgressLine progress("bench robots");
   render::LineChart makespans{.title = "Makespan against team size",
@@ -242,6 +242,37 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
                  res.schedule.makespan,
                  res.mean_tick_seconds * static_cast<double>(res.schedule.makespan));
     }
+  }
+
+  fmt::print(out,
+             "\nTrimmed workspaces (--trim): the rmst plan on Algorithm 1's padded workspace "
+             "and on the smallest one that holds it, the same actions; makespan with 1 and "
+             "8 robots, and each one's LB at K = 8.\n\n");
+  fmt::print(out,
+             "| Instance | workspace | trimmed | makespan K=1 | trimmed | makespan K=8 | "
+             "trimmed | makespan/LB K=8 | trimmed |\n");
+  fmt::print(out, "|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const Instance& inst : all) {
+    if (!inst.table2) continue;
+    progress.update(done / total, fmt::format("{}, trimmed", inst.name));
+    const Plan padded = planner::make_plan(inst.input);
+    const Plan trimmed = planner::make_plan(inst.input, {.trim = true});
+    if (options.check && !sim::check_plan(trimmed).ok()) ++illegal;
+    std::array<Run, 4> runs{
+        run(padded, {.robots = 1}, options), run(trimmed, {.robots = 1}, options),
+        run(padded, {.robots = 8}, options), run(trimmed, {.robots = 8}, options)};
+    ++done;
+    progress.done();
+    for (const Run& r : runs) illegal += r.legal ? 0 : 1;
+    auto ratio = [](const Run& r) {
+      return static_cast<double>(r.result.schedule.makespan) /
+             static_cast<double>(r.result.lower_bound);
+    };
+    fmt::print(out, "| {} | {}x{} | {}x{} | {} | {} | {} | {} | {:.2f} | {:.2f} |\n", inst.name,
+               padded.workspace.rows, padded.workspace.cols, trimmed.workspace.rows,
+               trimmed.workspace.cols, runs[0].result.schedule.makespan,
+               runs[1].result.schedule.makespan, runs[2].result.schedule.makespan,
+               runs[3].result.schedule.makespan, ratio(runs[2]), ratio(runs[3]));
   }
 
   fmt::print(out,
