@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -69,6 +70,20 @@ uint64_t drop_assignment_from_environment() {
   char* end = nullptr;
   const unsigned long long n = std::strtoull(v, &end, 10);
   return end != nullptr && *end == '\0' ? n : 0;
+}
+
+/// A test hook for the assignment a dying coordinator sent that the world
+/// got and the robot did not (deploy/FLEET.md): with
+/// TERMES_TEST_DROP_TICKS=T, an agent throws away, unacknowledged, the first
+/// copy of each of its robots' assignments for ticks T to T + 3 (a live
+/// coordinator sends it again a second later). Unset: none.
+constexpr const char* kDropTicksVariable = "TERMES_TEST_DROP_TICKS";
+int64_t drop_ticks_from_environment() {
+  const char* v = std::getenv(kDropTicksVariable);
+  if (v == nullptr || *v == '\0') return -1;
+  char* end = nullptr;
+  const long long t = std::strtoll(v, &end, 10);
+  return end != nullptr && *end == '\0' && t >= 0 ? t : -1;
 }
 
 /// What robot `r` reports: its status, with the assignment it has taken
@@ -214,6 +229,14 @@ class AgentNode {
                    "termes agent: robot {}: dropping assignment {} (tick {}) unacknowledged, as "
                    "{}={} asks\n",
                    r->id, a->sequence, a->tick, kDropAssignmentVariable, drop_assignment_);
+        continue;
+      }
+      if (drop_ticks_ >= 0 && a->tick >= drop_ticks_ && a->tick < drop_ticks_ + 4 &&
+          is_new(*r, a->sequence) && dropped_ticks_.insert({r->id, a->tick}).second) {
+        fmt::print(stderr,
+                   "termes agent: robot {}: dropping assignment {} (tick {}) unacknowledged, as "
+                   "{}={} asks\n",
+                   r->id, a->sequence, a->tick, kDropTicksVariable, drop_ticks_);
         continue;
       }
       if (dispatch(*r, *a) &&
@@ -518,6 +541,8 @@ class AgentNode {
   std::mutex state_write_;              ///< held while a robot state is read and written
   const uint64_t drop_assignment_ = drop_assignment_from_environment();  ///< test hook; 0 = off
   uint64_t new_assignments_ = 0;  ///< new assignments received, for the test hook
+  const int64_t drop_ticks_ = drop_ticks_from_environment();  ///< test hook; -1 = off
+  std::set<std::pair<int32_t, int64_t>> dropped_ticks_;       ///< (robot, tick) dropped once
   std::atomic<bool> stop_{false};
   uint64_t refused_ = 0;
   std::atomic<uint64_t> executed_{0};       // actions the drivers carried out

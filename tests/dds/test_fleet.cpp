@@ -307,6 +307,45 @@ TEST(Fleet, ARobotWhoseLastActionTheWorldNeverSawGoesOnFromTheWorld) {
   expect_built(fleet, *world, want, true);  // nothing redone, nothing lost
 }
 
+TEST(Fleet, AnAssignmentADyingCoordinatorSentOnlyToTheWorldIsNotWaitedFor) {
+  // The reverse of the test above: the coordinator dies mid-tick, and its
+  // robots never got the assignments of that tick that the world did
+  // (TERMES_TEST_DROP_TICKS). Nobody sends them again, and the next
+  // coordinator waits for the world to settle the tick; the world used to
+  // wait for those results forever. Now it settles the tick without them.
+  const std::string input = kData + "/taj_mahal.txt";
+  const Expected want = expected(input);
+  Fleet fleet("never-took", 29, input);
+  NodeProcess& world = fleet.world();
+  std::vector<NodeProcess*> agents;
+  {
+    const ScopedEnv drop("TERMES_TEST_DROP_TICKS", "150");
+    for (int32_t k = 0; k < 2; ++k) agents.push_back(&fleet.agent(4 * k, 4, 0.0005));
+  }
+  NodeProcess* first = nullptr;
+  {
+    const ScopedEnv die("TERMES_TEST_DIE_MID_TICK", "150");
+    first = &fleet.coordinator("coordinator1");
+  }
+  ASSERT_EQ(first->wait_for(100s), 128 + SIGKILL) << first->err();
+  const std::string dying = first->err();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dying, m,
+                                std::regex("dying after [0-9]+ of the [0-9]+ "
+                                           "assignments of tick ([0-9]+)")))
+      << dying;
+  const int64_t tick = std::stoll(m[1]);
+  ASSERT_LT(tick, 154) << "the coordinator died after the ticks the agents drop";
+  NodeProcess& second = fleet.coordinator("coordinator2");
+  ASSERT_EQ(second.wait_for(100s), 0) << second.err() << "world:\n" << world.err();
+  print_summary("never_took", second);
+  const std::string world_log = world.err();
+  EXPECT_TRUE(std::regex_search(
+      world_log, std::regex(fmt::format("tick {}: robot [0-9]+ never took assignment", tick))))
+      << world_log;
+  expect_built(fleet, world, want, true);  // nothing redone, nothing lost
+}
+
 TEST(Fleet, LateAgentsGetWork) {
   const std::string input = kData + "/stepped_pyramid.txt";
   const Expected want = expected(input);

@@ -170,9 +170,9 @@ class WorldNode {
     const bool reached = model_.heights() == target_;
     fmt::print(
         "world: tick={} version={} operations={} rejected={} robots_on_grid={} target={} "
-        "failed={} blocked={} redelivered={}\n",
+        "failed={} blocked={} untaken={} redelivered={}\n",
         tick_, version_, model_.operations(), rejected_, model_.robots_on_grid().size(),
-        reached ? "reached" : "not-reached", failed_, blocked_, redelivered_);
+        reached ? "reached" : "not-reached", failed_, blocked_, untaken_, redelivered_);
     std::fflush(stdout);
     return 0;
   }
@@ -238,6 +238,20 @@ class WorldNode {
     const auto lost = lost_at_.find(robot);
     return roster_.find(robot) != nullptr && !roster_.alive(robot) && lost != lost_at_.end() &&
            lost->second >= since;
+  }
+
+  /// A robot of an orphaned tick that is alive and, a silence after the
+  /// tick's last assignment came, still says it never took `a`: the dead
+  /// coordinator's send reached the world and not the robot, and nobody
+  /// will send it again (the next coordinator waits for this tick to
+  /// settle). The tick goes on without the action; the robot stays put, and
+  /// refuses the assignment should it come after all (the tick is settled).
+  bool never_took(int32_t robot, const dds::Assignment& a, const PendingTick& p,
+                  Clock::time_point now) const {
+    if (!p.orphaned || now - p.last_seen <= options_.silence) return false;
+    const auto* e = roster_.find(robot);
+    return e != nullptr && e->alive &&
+           dds::acknowledgement(e->status, a.sequence) == dds::Acknowledgement::None;
   }
 
   bool take_assignments() {
@@ -358,7 +372,9 @@ class WorldNode {
                           now - p.last_seen > options_.orphan_timeout;
     if (!complete) return false;
     for (const auto& [robot, a] : p.assigned)
-      if (!results_seen_.count({robot, a.sequence}) && !vanished(robot, p, now)) return false;
+      if (!results_seen_.count({robot, a.sequence}) && !vanished(robot, p, now) &&
+          !never_took(robot, a, p, now))
+        return false;
 
     const int64_t t = p.tick;
     std::vector<ScheduleEvent> events;
@@ -366,6 +382,15 @@ class WorldNode {
     std::vector<int32_t> refused;  // robots that failed their action: they stay
     for (const auto& [robot, a] : p.assigned) {
       const auto it = results_seen_.find({robot, a.sequence});
+      if (it == results_seen_.end() && never_took(robot, a, p, now)) {
+        ++untaken_;
+        if (a.action) refused.push_back(robot);  // it did not leave its cell either
+        fmt::print(stderr,
+                   "termes world: tick {}: robot {} never took assignment {} from its dead "
+                   "coordinator; nothing applied for it\n",
+                   t, robot, a.sequence);
+        continue;
+      }
       if (it == results_seen_.end()) {
         fmt::print(stderr,
                    "termes world: tick {}: robot {} vanished before it reported; its "
@@ -540,9 +565,10 @@ class WorldNode {
   std::string journal_path_;
   std::string unsaved_;
   uint64_t journal_bytes_ = 0;
-  uint64_t failed_ = 0;                       // actions the robots reported failed
-  uint64_t blocked_ = 0;                      // arrivals not applied: the robot there failed
-  uint64_t redelivered_ = 0;                  // assignments and results ignored as already settled
+  uint64_t failed_ = 0;       // actions the robots reported failed
+  uint64_t blocked_ = 0;      // arrivals not applied: the robot there failed
+  uint64_t untaken_ = 0;      // assignments of dead coordinators their robots never took
+  uint64_t redelivered_ = 0;  // assignments and results ignored as already settled
   std::deque<Clock::duration> recent_ticks_;  // how long the last ticks waited to settle
   Clock::time_point last_wait_report_{};
 };
