@@ -76,6 +76,20 @@ start() {
   pids+=("$last_pid")
 }
 
+# run_coordinator NS ARGS...: runs the coordinator to its end, prints its
+# summary, sets $end (ms), and dies unless it exited 0.
+run_coordinator() {
+  local ns=$1 status
+  shift
+  start coordinator "$ns" coordinator "$@"
+  coordinator_pid=$last_pid
+  wait "$coordinator_pid"
+  status=$?
+  end=$(now_ms)
+  cat "$dir/coordinator.out"
+  [ $status -eq 0 ] || die "the coordinator exited $status"
+}
+
 # The world's last saved tick (0 before it saved one).
 world_tick() {
   local t

@@ -28,13 +28,7 @@ export TERMES_TEST_DROP_ASSIGNMENT=$drop
 start agent0 - agent --id 0 --count 3 --time-scale 0.002 "${common[@]}"
 unset TERMES_TEST_DROP_ASSIGNMENT
 start agent3 - agent --id 3 --count 3 --time-scale 0.002 "${common[@]}"
-start coordinator - coordinator "$input" "${common[@]}"
-coordinator_pid=$last_pid
-wait "$coordinator_pid"
-status=$?
-end=$(now_ms)
-cat "$dir/coordinator.out"
-[ $status -eq 0 ] || die "the coordinator exited $status"
+run_coordinator - "$input" "${common[@]}"
 
 dropped=$(grep -m1 -o 'robot [0-9]*: dropping assignment [0-9]*' "$dir/agent0.err")
 [ -n "$dropped" ] || die "the agent dropped no assignment: the test hook did not work"

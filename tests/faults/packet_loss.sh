@@ -23,13 +23,7 @@ world_pid=$last_pid
 for first in 0 2; do
   start "agent$first" "$ns_b" agent --id $first --count 2 --time-scale 0.0005 "${common[@]}"
 done
-start coordinator "$ns_a" coordinator "$input" "${common[@]}"
-coordinator_pid=$last_pid
-wait "$coordinator_pid"
-status=$?
-end=$(now_ms)
-cat "$dir/coordinator.out"
-[ $status -eq 0 ] || die "the coordinator exited $status"
+run_coordinator "$ns_a" "$input" "${common[@]}"
 record loss_percent 10
 record delay_ms 50
 record jitter_ms 50
