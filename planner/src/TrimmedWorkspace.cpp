@@ -1,12 +1,15 @@
 #include "termes/planner/TrimmedWorkspace.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 namespace termes::planner {
 
 Plan trim_workspace(const Plan& plan) {
   const Grid& g = plan.workspace;
+  if (plan.parent.size() != static_cast<size_t>(g.cells()))
+    throw std::invalid_argument("trim_workspace: the plan's parent array is not its workspace's");
   int32_t r0 = plan.row_offset, c0 = plan.col_offset;
   int32_t r1 = r0 + static_cast<int32_t>(plan.input.rows()) - 1;
   int32_t c1 = c0 + static_cast<int32_t>(plan.input.cols()) - 1;

@@ -13,7 +13,9 @@ namespace termes::planner {
 /// crossed them now starts where it first steps onto the new workspace, at a
 /// height of at most 1, and a cell whose tree parent was cut off becomes a
 /// child of S. The catch: plan_resumption() needs room for a ramp around every
-/// tower, so a trimmed build may not be resumable from a tall state.
+/// tower, which a trimmed workspace may lack for some states; it then tries
+/// other trees. Throws std::invalid_argument if `plan.parent` does not have
+/// one entry per workspace cell.
 Plan trim_workspace(const Plan& plan);
 
 }  // namespace termes::planner
