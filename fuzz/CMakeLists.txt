@@ -10,7 +10,7 @@ if(TARGET termes_dds)
 endif()
 
 set(fuzz_libs_structure termes::core)
-set(fuzz_libs_plan termes::core termes::sim)
+set(fuzz_libs_plan termes::core termes::planner termes::sim)
 set(fuzz_libs_schedule termes::core termes::sim)
 set(fuzz_libs_dds termes::msgs termes::core termes::coordinator termes::planner termes::sim
   fmt::fmt)

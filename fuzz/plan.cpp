@@ -3,7 +3,7 @@
 // judge. A plan that parses must be within core/Limits.hpp, name only
 // workspace cells, and survive format_plan unchanged; a plan the checker
 // passes must add and remove exactly the blocks between its start and its
-// target.
+// target, and stay legal on a trimmed workspace (planner::trim_workspace).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,6 +14,7 @@
 #include "termes/core/InputError.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/core/PlanFile.hpp"
+#include "termes/planner/TrimmedWorkspace.hpp"
 #include "termes/sim/PlanChecker.hpp"
 
 namespace {
@@ -99,6 +100,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (int32_t c = 0; c < plan.workspace.cells(); ++c)
       FUZZ_CHECK(start.data()[c] + net[static_cast<size_t>(c)] == target.data()[c],
                  "a legal plan builds its target");
+    // The same actions on the smallest workspace that holds them stay legal.
+    const Plan trimmed = planner::trim_workspace(plan);
+    FUZZ_CHECK(trimmed.actions.size() == plan.actions.size() &&
+                   trimmed.workspace.cells() <= plan.workspace.cells(),
+               "trimming keeps the actions and never grows the workspace");
+    FUZZ_CHECK(sim::check_plan(trimmed).ok(), "trimming a legal plan keeps it legal");
   }
   return 0;
 }
