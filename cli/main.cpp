@@ -288,6 +288,36 @@ bool looks_like_json(const std::string& path) {
   return first != std::string::npos && text[first] == '{';
 }
 
+#ifdef TERMES_WITH_DDS
+/// The plan of `input` (a structure, planned on `tree`, or a plan file) on
+/// its trimmed workspace, checked, written to a fresh file whose path it
+/// returns: termes launch --trim, so that world and coordinator get one plan.
+std::string write_trimmed_plan(const std::string& input, const std::string& tree) {
+  Plan plan;
+  if (looks_like_json(input)) {
+    if (!tree.empty())
+      throw InputError("--tree", "a plan file has its tree already; give a structure instead");
+    plan = read_plan(input);
+    const auto verdict = sim::check_plan(plan);
+    if (!verdict.ok()) throw InputError(input, "the plan is illegal: " + verdict.message());
+    plan = planner::trim_workspace(plan);
+  } else {
+    const auto kind = planner::parse_tree_kind(tree.empty() ? "rmst" : tree);
+    if (!kind)
+      throw InputError("--tree",
+                       fmt::format("unknown tree \"{}\"; choose one of {}", tree, tree_names()));
+    plan = planner::make_plan(read_structure(input), {.tree = *kind, .trim = true});
+  }
+  const auto verdict = sim::check_plan(plan);
+  if (!verdict.ok()) throw std::logic_error("the trimmed plan is illegal: " + verdict.message());
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            fmt::format("termes-launch-{}-trimmed.json", ::getpid()))
+                               .string();
+  write_plan(plan, path);
+  return path;
+}
+#endif
+
 /// --order of termes sim and termes coordinator (checked by CLI11 first).
 sim::TaskOrder task_order(const std::string& name) {
   return name == "urgency"  ? sim::TaskOrder::Urgency
@@ -744,6 +774,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   launchc->add_option("--schedule", launch_schedule,
                       "Passed to the coordinator: write the checked schedule here");
+  bool launch_trim = false;
+  launchc->add_flag("--trim", launch_trim,
+                    "Plan once on the smallest workspace that holds the plan (see termes plan "
+                    "--trim) and give that plan to world and coordinator");
   add_node_options(launchc, launch_options.node);
   add_http_options(launchc, launch_options.http, launch_options.http_token);
   launchc->add_flag("--secure", launch_options.secure,
@@ -804,6 +838,18 @@ int main(int argc, char** argv) {
       return robot_agent::run_agent(agent_options, robot_agent::simulated_drivers(agent_options));
     }
     if (*launchc) {
+      struct RemovedAtEnd {
+        std::string path;
+        ~RemovedAtEnd() {
+          std::error_code ec;
+          if (!path.empty()) std::filesystem::remove(path, ec);
+        }
+      } trimmed;
+      if (launch_trim) {
+        trimmed.path = write_trimmed_plan(launch_options.input, launch_tree);
+        launch_options.input = trimmed.path;
+        launch_tree.clear();  // the plan has its tree
+      }
       if (!launch_tree.empty()) launch_options.coordinator_args = {"--tree", launch_tree};
       // The coordinator picks its task order for the team this launch starts.
       launch_options.coordinator_args.insert(

@@ -346,6 +346,35 @@ TEST(Fleet, AnAssignmentADyingCoordinatorSentOnlyToTheWorldIsNotWaitedFor) {
   expect_built(fleet, world, want, true);  // nothing redone, nothing lost
 }
 
+TEST(Fleet, LaunchTrimPlansOnceForWorldAndCoordinator) {
+  // termes launch --trim plans the structure once on its trimmed workspace
+  // and gives that plan file to both world and coordinator, so they agree
+  // on where the boundary is.
+  const std::string input = kData + "/taj_mahal.txt";
+  const Plan trimmed = planner::make_plan(read_structure(input), {.trim = true});
+  ASSERT_LT(trimmed.workspace.cells(), planner::compute_workspace(read_structure(input)).cells());
+  const fs::path dir = fs::temp_directory_path() / fmt::format("termes-launch-trim-{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path schedule = dir / "schedule.json";
+  NodeProcess launch(
+      TERMES_EXE,
+      {"launch", input, "--trim", "--robots", "4", "--agents", "1", "--time-scale", "0",
+       "--schedule", schedule.string(), "--profile", "loopback", "--domain",
+       std::to_string(test_domain(19)), "--partition", test_partition(), "--max-seconds", "60"},
+      (dir / "launch.out").string(), (dir / "launch.err").string());
+  ASSERT_EQ(launch.wait_for(100s), 0) << launch.out() << launch.err();
+  EXPECT_NE(launch.out().find("target=reached"), std::string::npos) << launch.out();
+  EXPECT_EQ(summary_value(launch.out(), "rejected"), "0") << launch.out();
+  const Schedule s = read_schedule(schedule.string());
+  EXPECT_EQ(s.workspace.rows, trimmed.workspace.rows);
+  EXPECT_EQ(s.workspace.cols, trimmed.workspace.cols);
+  const auto verdict = sim::check_schedule(s);
+  EXPECT_TRUE(verdict.ok()) << verdict.message();
+  EXPECT_EQ(verdict.operations, trimmed.operations());
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 TEST(Fleet, LateAgentsGetWork) {
   const std::string input = kData + "/stepped_pyramid.txt";
   const Expected want = expected(input);
