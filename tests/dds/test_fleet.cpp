@@ -584,8 +584,21 @@ TEST(Fleet, HostileSamplesAreRefusedAndTheBuildGoesOn) {
   bad_ack.robot = 7;
   bad_ack.sequence = 5;
   bad_ack.executing = 5;
+  // A repeat of robot 0's first answer, long after: late, not hostile. It
+  // is counted (late_results) and not refused.
+  ActionResult late;
+  late.robot = 0;
+  late.sequence = 1;
+  bool late_sent = false;
   int32_t rounds = 0;
   while (coordinator.running() && rounds < 2000) {
+    if (!late_sent) {
+      const auto s = fleet.state();
+      if (s && s->tick > 20) {
+        results.write(to_wire(late, grid));
+        late_sent = true;
+      }
+    }
     junk_results.write({0x00, 0x01, 0x01, 0x00, 0x00});  // bad encapsulation
     junk_states.write({0x00, 0x01, 0x00, 0x00, 0x07});   // CDR header, no fields
     results.write(to_wire(never_sent, grid));
@@ -602,6 +615,9 @@ TEST(Fleet, HostileSamplesAreRefusedAndTheBuildGoesOn) {
   EXPECT_GT(std::stoll(summary_value(out, "refused_samples")), 0) << err;
   EXPECT_NE(err.find("answers sequence 999999, which is not the assignment"), std::string::npos)
       << err;
+  ASSERT_TRUE(late_sent) << "the build ended before tick 20";
+  EXPECT_GT(std::stoll(summary_value(out, "late_results")), 0) << err;
+  EXPECT_EQ(err.find("robot 0 answers sequence 1,"), std::string::npos) << err;
   EXPECT_NE(err.find("sequence_number 18446744073709551615 is above the limit"), std::string::npos)
       << err;
   EXPECT_NE(err.find("executing_sequence 5 is not above sequence_number 5"), std::string::npos)

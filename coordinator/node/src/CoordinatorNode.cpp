@@ -284,10 +284,21 @@ class CoordinatorNode {
       if (it != outstanding_.end() && it->second.assignment.sequence == r->sequence &&
           it->second.status == r->status)
         continue;
+      const auto issued = seq_.find(r->robot);
+      const bool earlier =
+          issued != seq_.end() && r->sequence <= issued->second &&
+          (it == outstanding_.end() || r->sequence < it->second.assignment.sequence);
+      if (earlier) {
+        // The answer to an assignment already settled, repeated: an agent
+        // repeats a result until the world settles it, and the repeat can
+        // arrive after the coordinator has moved on. Normal; counted only.
+        ++late_results_;
+        continue;
+      }
       if (it == outstanding_.end() || it->second.assignment.sequence != r->sequence ||
           it->second.status) {
-        // A re-delivery, the answer to something long settled, or to an
-        // assignment never sent: logged, and nothing changes.
+        // A changed answer to the outstanding assignment, or the answer to
+        // one never sent: logged, and nothing changes.
         refused(
             fmt::format("ActionResult_: robot {} answers sequence {}, which is not the "
                         "assignment it has outstanding",
@@ -1059,15 +1070,15 @@ class CoordinatorNode {
         "plan_operations={} robots_used={} resumptions={} reassignments={} robots_lost={} "
         "rejected=0 wall_seconds={:.2f} cpu_seconds={:.2f} cpu_ms_per_action={:.3f} "
         "rtt_p50_ms={:.3f} rtt_p99_ms={:.3f} detect_max_s={:.3f} refused_samples={} "
-        "undecodable_samples={} resent_assignments={} stale_acknowledgements={} order={} "
-        "candidates={}\n",
+        "undecodable_samples={} resent_assignments={} stale_acknowledgements={} late_results={} "
+        "order={} candidates={}\n",
         makespan_seconds_, ticks, operations_, world_->version - world_ops_at_start_,
         plan_operations_, robots_used_.size(), build_->resumptions(),
         reassigned_ + build_->stats().reassignments, detections_.size(), wall, cpu,
         rtt_ms_.empty() ? 0.0 : 1e3 * cpu / static_cast<double>(rtt_ms_.size()),
         percentile(rtt_ms_, 0.5), percentile(rtt_ms_, 0.99),
         detections_.empty() ? 0.0 : *std::max_element(detections_.begin(), detections_.end()),
-        refused_, dds::undecodable_samples().load(), resent_, stale_acks_,
+        refused_, dds::undecodable_samples().load(), resent_, stale_acks_, late_results_,
         layered_ ? "layers" : "urgency", candidates_);
     std::fflush(stdout);
     return kExitBuilt;
@@ -1109,8 +1120,9 @@ class CoordinatorNode {
   std::optional<dds::WorldSnapshot> world_;
   bool started_ = false;
   uint64_t rejected_at_start_ = 0;
-  int64_t resent_ = 0;       ///< assignments published again for want of an answer
-  uint64_t stale_acks_ = 0;  ///< stale or unknown acknowledgements refused
+  int64_t resent_ = 0;         ///< assignments published again for want of an answer
+  uint64_t stale_acks_ = 0;    ///< stale or unknown acknowledgements refused
+  uint64_t late_results_ = 0;  ///< repeated answers to assignments already settled
   uint64_t world_ops_at_start_ = 0;
   int64_t offset_ = 0;  ///< world tick = build tick + offset_
   int64_t give_up_ = 0;
