@@ -88,6 +88,15 @@ std::string tree_names() {
   return s + ", " + std::string(planner::tree_name(planner::TreeKind::Search));
 }
 
+/// The tree strategy called `name` (--tree), or an InputError listing them.
+planner::TreeKind tree_kind(const std::string& name) {
+  const auto kind = planner::parse_tree_kind(name);
+  if (!kind)
+    throw InputError("--tree",
+                     fmt::format("unknown tree \"{}\"; choose one of {}", name, tree_names()));
+  return *kind;
+}
+
 std::string self_path(const char* argv0) {
   std::error_code ec;
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -109,13 +118,10 @@ struct PlanArgs {
 };
 
 int run_plan(const PlanArgs& args) {
-  const auto kind = planner::parse_tree_kind(args.tree);
-  if (!kind)
-    throw InputError("--tree",
-                     fmt::format("unknown tree \"{}\"; choose one of {}", args.tree, tree_names()));
+  const planner::TreeKind kind = tree_kind(args.tree);
   const HeightMap input = read_structure(args.input);
   planner::PlannerOptions options = args.options;
-  options.tree = *kind;
+  options.tree = kind;
   options.inner.mode =
       args.inner == "paper" ? planner::InnerLoop::Paper : planner::InnerLoop::PhaseOffsets;
   const auto t0 = std::chrono::steady_clock::now();
@@ -123,7 +129,7 @@ int run_plan(const PlanArgs& args) {
   // A searched tree takes its whole time limit: show how much is left.
   std::atomic<bool> planning{true};
   std::thread ticker;
-  if (*kind == planner::TreeKind::Search && !args.quiet && options.search.iterations == 0 &&
+  if (kind == planner::TreeKind::Search && !args.quiet && options.search.iterations == 0 &&
       options.search.time_limit_seconds >= 1) {
     ticker = std::thread([&planning, limit = options.search.time_limit_seconds] {
       ProgressLine line("searching trees");
@@ -288,6 +294,19 @@ bool looks_like_json(const std::string& path) {
   return first != std::string::npos && text[first] == '{';
 }
 
+/// A plan file, checked: an illegal one is the user's error. With `trim`,
+/// on its trimmed workspace, checked again: an illegal result is ours.
+Plan read_checked_plan(const std::string& path, bool trim) {
+  Plan plan = read_plan(path);
+  const auto verdict = sim::check_plan(plan);
+  if (!verdict.ok()) throw InputError(path, "the plan is illegal: " + verdict.message());
+  if (!trim) return plan;
+  plan = planner::trim_workspace(plan);
+  const auto trimmed = sim::check_plan(plan);
+  if (!trimmed.ok()) throw std::logic_error("the trimmed plan is illegal: " + trimmed.message());
+  return plan;
+}
+
 #ifdef TERMES_WITH_DDS
 /// The plan of `input` (a structure, planned on `tree`, or a plan file) on
 /// its trimmed workspace, checked, written to a fresh file whose path it
@@ -297,19 +316,13 @@ std::string write_trimmed_plan(const std::string& input, const std::string& tree
   if (looks_like_json(input)) {
     if (!tree.empty())
       throw InputError("--tree", "a plan file has its tree already; give a structure instead");
-    plan = read_plan(input);
-    const auto verdict = sim::check_plan(plan);
-    if (!verdict.ok()) throw InputError(input, "the plan is illegal: " + verdict.message());
-    plan = planner::trim_workspace(plan);
+    plan = read_checked_plan(input, true);
   } else {
-    const auto kind = planner::parse_tree_kind(tree.empty() ? "rmst" : tree);
-    if (!kind)
-      throw InputError("--tree",
-                       fmt::format("unknown tree \"{}\"; choose one of {}", tree, tree_names()));
-    plan = planner::make_plan(read_structure(input), {.tree = *kind, .trim = true});
+    plan = planner::make_plan(read_structure(input),
+                              {.tree = tree_kind(tree.empty() ? "rmst" : tree), .trim = true});
+    const auto verdict = sim::check_plan(plan);
+    if (!verdict.ok()) throw std::logic_error("the trimmed plan is illegal: " + verdict.message());
   }
-  const auto verdict = sim::check_plan(plan);
-  if (!verdict.ok()) throw std::logic_error("the trimmed plan is illegal: " + verdict.message());
   const std::string path = (std::filesystem::temp_directory_path() /
                             fmt::format("termes-launch-{}-trimmed.json", ::getpid()))
                                .string();
@@ -355,18 +368,7 @@ int run_sim(SimArgs args, bool tree_given) {
   if (looks_like_json(args.input)) {
     if (tree_given || args.objective != "ops")
       throw InputError("--tree", "a plan file has its tree already; give a structure instead");
-    plan = read_plan(args.input);
-    const auto verdict = sim::check_plan(plan);
-    if (!verdict.ok()) throw InputError(args.input, "the plan is illegal: " + verdict.message());
-    if (args.planner.trim) {
-      plan = planner::trim_workspace(plan);
-      const auto trimmed = sim::check_plan(plan);
-      if (!trimmed.ok()) {
-        fmt::print(stderr, "termes: internal error: the trimmed plan is illegal: {}\n",
-                   trimmed.message());
-        return 3;
-      }
-    }
+    plan = read_checked_plan(args.input, args.planner.trim);
   } else {
     const HeightMap input = read_structure(args.input);
     if (args.objective == "makespan") {
@@ -374,12 +376,8 @@ int run_sim(SimArgs args, bool tree_given) {
         throw InputError("--tree", "--objective makespan chooses the tree itself; drop --tree");
       plan = sim::plan_for_makespan(input, args.planner, args.options, &trials);
     } else {
-      const auto kind = planner::parse_tree_kind(args.tree);
-      if (!kind)
-        throw InputError("--tree", fmt::format("unknown tree \"{}\"; choose one of {}", args.tree,
-                                               tree_names()));
       planner::PlannerOptions po = args.planner;
-      po.tree = *kind;
+      po.tree = tree_kind(args.tree);
       plan = planner::make_plan(input, po);
       const auto verdict = sim::check_plan(plan);
       if (!verdict.ok()) {
