@@ -104,7 +104,15 @@ TEST(WorldNode, AppliesLegalTicksRejectsIllegalOnesLoudlyAndIgnoresDuplicates) {
   })) << world.err();
   ASSERT_EQ(watch.latest->heights.rows(), grid.rows);
   const auto act = [&](const Assignment& a, int copies) {
-    assignments.write(to_wire(a, grid));
+    // Again until the world has it pending: a sample written before the
+    // world's reader matched this writer never reaches it (seen once in CI,
+    // under ASan on a loaded machine). A copy of a pending one changes nothing.
+    if (!eventually([&] {
+          assignments.write(to_wire(a, grid));
+          announce();
+          return watch.at_tick(a.tick) && watch.latest->tick == a.tick && watch.latest->pending > 0;
+        }))
+      return false;
     for (int k = 0; k < copies; ++k) results.write(to_wire(done(a), grid));
     return eventually([&] {
       announce();
