@@ -121,6 +121,7 @@ Plan plan_resumption(const Plan& original, const HeightMap& current,
   for (TreeKind k : {TreeKind::Rbr, TreeKind::Cbc, TreeKind::RbrLast, TreeKind::CbcLast,
                      TreeKind::Mst, TreeKind::Rmst}) {
     if (planned) break;
+    if (k == options.tree) continue;  // tried first, above
     PlannerOptions o = options;
     o.tree = k;
     attempt(o, nullptr);
