@@ -208,8 +208,8 @@ void resume_from(const dds::WorldSnapshot& w) {
     build.resume(w.heights, team);
   } catch (const InputError&) {
     // Heights the planner cannot resume from (say a boundary tower too tall
-    // for a ramp): run_coordinator reports it and exits with status 2,
-    // having moved nothing.
+    // for a ramp), or a robot with no walk off the grid: run_coordinator
+    // reports it and exits with status 2, having moved nothing.
     return;
   }
   // CoordinatorNode's give-up bound after a resumption.

@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "support/Matrices.hpp"
+#include "termes/coordinator/Build.hpp"
 #include "termes/coordinator/Reservations.hpp"
 #include "termes/coordinator/TripPlanner.hpp"
+#include "termes/core/InputError.hpp"
 #include "termes/core/RandomStructure.hpp"
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
@@ -17,6 +19,7 @@
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
+#include "termes/sim/WorldModel.hpp"
 
 namespace termes {
 namespace {
@@ -323,6 +326,42 @@ TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
   }
   EXPECT_GT(compared, 300);
   EXPECT_GT(waited, 50);  // the trips really had to wait for each other
+}
+
+TEST(Coordinator, ARobotResumedOnATowerWithNoWayDownIsAClearErrorBeforeAnythingMoves) {
+  // A world can hold a robot where no walk leads off the grid: others took
+  // the blocks it climbed. Evacuation only walks, so it used to throw
+  // std::runtime_error on the first tick (found by fuzz/dds.cpp).
+  const Plan plan = planner::make_plan(parse_structure("1 2\n0 1\n", "test"));
+  HeightMap stranded = plan.start();
+  stranded(0, 0) = 3;
+  coordinator::Build build(plan, {});
+  try {
+    build.resume(stranded, {{0, 0}, {1, coordinator::kNobody}});
+    FAIL() << "resumed with a robot that can never leave";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot 0 stands on (0, 0) at height 3 with no way off"),
+              std::string::npos)
+        << e.what();
+  }
+  // A staircase beside it along the edge is a way down: the build resumes,
+  // every tick legal, and ends with the target standing and the grid empty.
+  HeightMap stepped = stranded;
+  stepped(0, 1) = 2;
+  stepped(0, 2) = 1;
+  coordinator::Build again(plan, {});
+  again.resume(stepped, {{0, 0}, {1, coordinator::kNobody}});
+  sim::WorldModel world(stepped);
+  ASSERT_TRUE(world.place_robot(0, 0, false));
+  while (!again.finished()) {
+    ASSERT_LT(again.now(), 10000) << "the resumed build does not finish";
+    const int64_t tick = again.now();
+    const auto events = again.step();
+    const auto v = world.apply_tick(tick, events);
+    ASSERT_FALSE(v) << "tick " << v->tick << " robot " << v->robot << ": " << v->detail;
+  }
+  EXPECT_EQ(world.heights(), plan.target());
+  EXPECT_TRUE(world.robots_on_grid().empty());
 }
 
 }  // namespace

@@ -4,6 +4,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "termes/core/InputError.hpp"
+#include "termes/sim/WorldRules.hpp"
+
 namespace termes::coordinator {
 
 namespace {
@@ -35,6 +40,16 @@ int32_t Coordinator::add_robot(int32_t cell) {
     if (std::any_of(robots_.begin(), robots_.end(),
                     [&](const Robot& o) { return o.parked_on == cell; }))
       throw std::invalid_argument("add_robot: two robots on one cell");
+    // Evacuation only walks, so a robot the world holds where no walk leads
+    // off the grid (a tower's top with every neighbour two blocks down, say)
+    // can never leave; say so now rather than after planning round it.
+    const Grid& g = table_.grid();
+    if (!sim::reachable_cells(g, heights_.data())[static_cast<size_t>(cell)])
+      throw InputError(
+          "world state",
+          fmt::format("robot {} stands on ({}, {}) at height {} with no way off the grid: every "
+                      "way down is a step of more than one block; lift it off and restart",
+                      id, g.row(cell), g.col(cell), heights_.data()[cell]));
     r.parked_on = cell;
     table_.park(id, cell);
   }
