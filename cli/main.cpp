@@ -28,8 +28,8 @@
 #include "termes/planner/LowerBounds.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
-#include "termes/planner/TrimmedWorkspace.hpp"
 #include "termes/render/Render.hpp"
+#include "termes/sim/CheckedPlan.hpp"
 #include "termes/sim/MakespanObjective.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
@@ -287,36 +287,16 @@ struct SimArgs {
 };
 
 // A structure file or a termes-plan/1 file, told apart by its first byte.
-bool looks_like_json(const std::string& path) {
-  if (path == "-") return false;
-  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
-  const auto first = text.find_first_not_of(" \t\r\n");
-  return first != std::string::npos && text[first] == '{';
-}
-
-/// A plan file, checked: an illegal one is the user's error. With `trim`,
-/// on its trimmed workspace, checked again: an illegal result is ours.
-Plan read_checked_plan(const std::string& path, bool trim) {
-  Plan plan = read_plan(path);
-  const auto verdict = sim::check_plan(plan);
-  if (!verdict.ok()) throw InputError(path, "the plan is illegal: " + verdict.message());
-  if (!trim) return plan;
-  plan = planner::trim_workspace(plan);
-  const auto trimmed = sim::check_plan(plan);
-  if (!trimmed.ok()) throw std::logic_error("the trimmed plan is illegal: " + trimmed.message());
-  return plan;
-}
-
 #ifdef TERMES_WITH_DDS
 /// The plan of `input` (a structure, planned on `tree`, or a plan file) on
 /// its trimmed workspace, checked, written to a fresh file whose path it
 /// returns: termes launch --trim, so that world and coordinator get one plan.
 std::string write_trimmed_plan(const std::string& input, const std::string& tree) {
   Plan plan;
-  if (looks_like_json(input)) {
+  if (is_plan_file(input)) {
     if (!tree.empty())
       throw InputError("--tree", "a plan file has its tree already; give a structure instead");
-    plan = read_checked_plan(input, true);
+    plan = sim::read_checked_plan(input, true);
   } else {
     plan = planner::make_plan(read_structure(input),
                               {.tree = tree_kind(tree.empty() ? "rmst" : tree), .trim = true});
@@ -365,10 +345,10 @@ int run_sim(SimArgs args, bool tree_given) {
 
   Plan plan;
   std::vector<sim::TreeTrial> trials;
-  if (looks_like_json(args.input)) {
+  if (is_plan_file(args.input)) {
     if (tree_given || args.objective != "ops")
       throw InputError("--tree", "a plan file has its tree already; give a structure instead");
-    plan = read_checked_plan(args.input, args.planner.trim);
+    plan = sim::read_checked_plan(args.input, args.planner.trim);
   } else {
     const HeightMap input = read_structure(args.input);
     if (args.objective == "makespan") {

@@ -11,10 +11,10 @@ target_link_libraries(termes_sim PUBLIC termes::core PRIVATE fmt::fmt termes_war
 
 # termes_simulator: a team of robots run in ticks by the coordinator core. A
 # separate library, so that the checkers above stay blind to the coordinator.
-add_library(termes_simulator src/MakespanObjective.cpp src/Simulator.cpp)
+add_library(termes_simulator src/CheckedPlan.cpp src/MakespanObjective.cpp src/Simulator.cpp)
 add_library(termes::simulator ALIAS termes_simulator)
 target_include_directories(termes_simulator PUBLIC include)
-target_link_libraries(termes_simulator PUBLIC termes::coordinator termes::core PRIVATE termes_warnings)
+target_link_libraries(termes_simulator PUBLIC termes::coordinator termes::core PRIVATE termes::sim termes::planner termes_warnings)
 if(TERMES_WITH_DDS)
   add_subdirectory(node)
 endif()

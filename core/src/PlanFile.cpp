@@ -343,4 +343,11 @@ Plan read_plan(const std::string& path) {
   return parse_plan(text, path == "-" ? "<stdin>" : path);
 }
 
+bool is_plan_file(const std::string& path) {
+  if (path == "-") return false;
+  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && text[first] == '{';
+}
+
 }  // namespace termes

@@ -156,12 +156,22 @@ TEST_F(FleetDashboard, ServesLiveProgressPausesWithTheTokenAndEndsOnTheTarget) {
   ASSERT_EQ(state(*port)->at("state")["paused"], false);
 
   // With the token it pauses: once the tick in flight has settled, the
-  // world's tick and the operations stand still.
+  // world's tick and the operations stand still. On a loaded machine that
+  // tick can take more than a second to settle, so wait until two looks
+  // half a second apart agree before judging.
   const std::string auth = std::string("Authorization: Bearer ") + kToken + "\r\n";
   ASSERT_EQ(post(*port, "pause", auth), 200);
-  std::this_thread::sleep_for(1s);
-  const auto paused = state(*port);
-  ASSERT_TRUE(paused);
+  std::optional<json> paused;
+  ASSERT_TRUE(dds::test::eventually(
+      [&] {
+        const auto a = state(*port);
+        std::this_thread::sleep_for(500ms);
+        paused = state(*port);
+        return a && paused && a->at("state")["tick"] == paused->at("state")["tick"] &&
+               a->at("state")["operations_done"] == paused->at("state")["operations_done"];
+      },
+      20s))
+      << "the world did not stand still after the pause";
   const json& p = paused->at("state");
   EXPECT_EQ(p["phase"], "paused");
   EXPECT_EQ(p["paused"], true);

@@ -31,6 +31,7 @@
 #include "termes/dds/Participant.hpp"
 #include "termes/dds/RobotRoster.hpp"
 #include "termes/planner/Planner.hpp"
+#include "termes/sim/CheckedPlan.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 
@@ -62,20 +63,12 @@ struct Stop {
   std::string message;
 };
 
-bool is_plan_file(const std::string& path) {
-  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
-  const auto first = text.find_first_not_of(" \t\r\n");
-  return first != std::string::npos && text[first] == '{';
-}
-
 /// The plan termes sim would run: the given plan file, checked, or the
 /// structure planned with `tree` (rmst by default) and checked.
 Plan load_plan(const CoordinatorNodeOptions& o) {
   Plan plan;
   if (is_plan_file(o.input)) {
-    plan = read_plan(o.input);
-    const auto verdict = sim::check_plan(plan);
-    if (!verdict.ok()) throw InputError(o.input, "the plan is illegal: " + verdict.message());
+    plan = sim::read_checked_plan(o.input);
   } else {
     const auto kind = planner::parse_tree_kind(o.tree);
     if (!kind) throw InputError("--tree", fmt::format("unknown tree \"{}\"", o.tree));

@@ -36,12 +36,6 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace wire = dds::wire;
 
-bool is_plan_file(const std::string& path) {
-  const std::string text = read_file_limited(path, limits::kMaxPlanBytes);
-  const auto first = text.find_first_not_of(" \t\r\n");
-  return first != std::string::npos && text[first] == '{';
-}
-
 /// A test hook that loses, on the way to the world only, the last sample a
 /// coordinator wrote before it died: with TERMES_TEST_LOSE_DYING_ASSIGNMENT=1
 /// in its environment, when the coordinator of a pending tick is gone with

@@ -19,6 +19,10 @@ void write_plan(const Plan& plan, const std::string& path);
 /// the plan is legal is the checker's business, not the reader's.
 Plan parse_plan(std::string_view text, const std::string& source);
 Plan read_plan(const std::string& path);
+/// Whether `path` holds a plan rather than a structure: its first non-blank
+/// character is '{'. Standard input ("-") is never taken for a plan, so that
+/// it is read only once.
+bool is_plan_file(const std::string& path);
 
 /// Appends a height map as a JSON array of rows.
 void append_matrix_json(std::string& out, const HeightMap& m);
