@@ -435,6 +435,37 @@ TEST(Coordinator, EveryTinyInstanceAndEveryArrivalOrder) {
 namespace termes {
 namespace {
 
+TEST(Reservations, AHeightRangeHoldsEveryHeightFromThenOn) {
+  // The trip search bounds its walks with these ranges, so they must hold
+  // every height a cell will have: min and max of height() over the rest of
+  // time, on random promises.
+  int64_t changed = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    const HeightMap start = random_structure(5, 5, 3, 0.3, seed);
+    const Grid g{5, 5};
+    coordinator::Reservations table(g, start);
+    SplitMix64 rng(seed);
+    for (int32_t robot = 0; robot < 8; ++robot) {
+      const coordinator::TripRequest q = random_request(table, rng, robot);
+      if (auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30))
+        coordinator::reserve_trip(table, robot, *trip, q.earliest);
+    }
+    const int64_t horizon = table.quiet_from() + 2;
+    for (int32_t c = 0; c < g.cells(); ++c)
+      for (int64_t t = 0; t <= horizon; ++t) {
+        int32_t lo = table.height(c, t), hi = lo;
+        for (int64_t u = t; u <= horizon; ++u) {
+          lo = std::min(lo, table.height(c, u));
+          hi = std::max(hi, table.height(c, u));
+        }
+        EXPECT_EQ(table.height_range(c, t), std::make_pair(lo, hi))
+            << "seed " << seed << " cell " << c << " time " << t;
+        changed += lo != hi;
+      }
+  }
+  EXPECT_GT(changed, 100);  // the promises really change heights
+}
+
 TEST(Reservations, AGhostIsAnsweredAsIfReleased) {
   // Random promises on small worlds; then, for each robot and a time, the
   // table with that robot ghosted answers every question exactly as a copy

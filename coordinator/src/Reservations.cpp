@@ -23,6 +23,19 @@ int32_t Reservations::height(int32_t cell, int64_t time) const {
   return base_[cell];
 }
 
+std::pair<int32_t, int32_t> Reservations::height_range(int32_t cell, int64_t from) const {
+  int32_t lo = height(cell, from);
+  int32_t hi = lo;
+  // A change at tick t shows from t + 1, so those at from - 1 or earlier are
+  // in height(cell, from) already.
+  const auto& ch = changes_[cell];
+  for (auto it = ch.rbegin(); it != ch.rend() && it->tick >= from; ++it) {
+    lo = std::min(lo, it->height_after);
+    hi = std::max(hi, it->height_after);
+  }
+  return {lo, hi};
+}
+
 int32_t Reservations::occupant(int32_t cell, int64_t time) const {
   if (parked_[cell] != kNobody) return parked_[cell];
   const auto& s = stays_[cell];

@@ -128,6 +128,118 @@ IntervalCache& interval_cache() {
   return cache;
 }
 
+// Lower bounds on the ticks a trip still needs, by breadth-first search
+// over (cell, height) for every height each cell can have from the search's
+// start on (Reservations::height_range, and the target's height after the
+// robot's own action). A walk meets only those heights, so a relaxed
+// distance never exceeds a real one, and one move changes it by at most one,
+// so the bound is consistent. Where ramps wind, it is much stronger than the
+// Manhattan distance to the target: on Disney Hall the search expanded about
+// 900 states per trip with that alone.
+class RelaxedDistances {
+ public:
+  static constexpr int32_t kUnreachable = std::numeric_limits<int32_t>::max() / 4;
+
+  /// Both bounds for a trip that acts on `target` (kOff: an evacuation,
+  /// which only needs the way out) standing at `stand_height`, and whose
+  /// action leaves the target at `after_height`.
+  void compute(const Reservations& t, int64_t from, int32_t target, int32_t stand_height,
+               int32_t after_height) {
+    on_ = true;
+    const Grid& g = t.grid();
+    const int32_t cells = g.cells();
+    lo_.resize(static_cast<size_t>(cells));
+    hi_.resize(static_cast<size_t>(cells));
+    offset_.resize(static_cast<size_t>(cells) + 1);
+    offset_[0] = 0;
+    for (int32_t c = 0; c < cells; ++c) {
+      auto [lo, hi] = t.height_range(c, from);
+      if (c == target) lo = std::min(lo, after_height), hi = std::max(hi, after_height);
+      lo_[c] = lo;
+      hi_[c] = hi;
+      offset_[c + 1] = offset_[c] + (hi - lo + 1);
+    }
+    const auto states = static_cast<size_t>(offset_[cells]);
+    cell_of_.resize(states);
+    for (int32_t c = 0; c < cells; ++c)
+      std::fill(cell_of_.begin() + offset_[c], cell_of_.begin() + offset_[c + 1], c);
+
+    // Ticks to be off the grid: the exit from a boundary cell at most one
+    // block high, after the moves there.
+    after_.assign(states, kUnreachable);
+    queue_.clear();
+    for (int32_t c = 0; c < cells; ++c)
+      if (g.is_boundary(c))
+        for (int32_t v = lo_[c]; v <= std::min(hi_[c], 1); ++v) {
+          after_[index(c, v)] = 1;
+          queue_.push_back(index(c, v));
+        }
+    spread(g, after_, 0);
+    before_.assign(states, kUnreachable);
+    if (target == kOff) return;  // an evacuation has acted already
+
+    // Ticks to have acted and be off the grid: from a standing state, the
+    // action and then the way out. Sources in order of their value, so that
+    // one pass over them and the queue settles every state in order.
+    sources_.clear();
+    int32_t nb[4];
+    for (int i = 0, k = g.neighbours(target, nb); i < k; ++i)
+      if (const int32_t s = at(after_, nb[i], stand_height); s < kUnreachable)
+        sources_.emplace_back(s + 1, index(nb[i], stand_height));
+    std::sort(sources_.begin(), sources_.end());
+    queue_.clear();
+    size_t head = 0;
+    for (const auto& [d, st] : sources_) {
+      // Settle what the queue has below d first; it grows in order too.
+      while (head < queue_.size() && before_[queue_[head]] < d) relax(g, before_, queue_[head++]);
+      if (d < before_[st]) {
+        before_[st] = d;
+        queue_.push_back(st);
+      }
+    }
+    spread(g, before_, head);
+  }
+  /// No bounds (both 0) until the next compute().
+  void disable() { on_ = false; }
+  int32_t after(int32_t cell, int32_t h) const { return on_ ? at(after_, cell, h) : 0; }
+  int32_t before(int32_t cell, int32_t h) const { return on_ ? at(before_, cell, h) : 0; }
+
+ private:
+  size_t index(int32_t c, int32_t v) const {
+    return static_cast<size_t>(offset_[c] + (v - lo_[c]));
+  }
+  int32_t at(const std::vector<int32_t>& d, int32_t c, int32_t v) const {
+    return v < lo_[c] || v > hi_[c] ? kUnreachable : d[index(c, v)];
+  }
+  // Breadth-first from the queue's entries from `head` on.
+  void spread(const Grid& g, std::vector<int32_t>& d, size_t head) {
+    while (head < queue_.size()) relax(g, d, queue_[head++]);
+  }
+  void relax(const Grid& g, std::vector<int32_t>& d, size_t st) {
+    const int32_t c = cell_of_[st];
+    const int32_t v = lo_[c] + static_cast<int32_t>(st - static_cast<size_t>(offset_[c]));
+    int32_t nb[4];
+    for (int i = 0, k = g.neighbours(c, nb); i < k; ++i) {
+      const int32_t y = nb[i];
+      for (int32_t w = std::max(lo_[y], v - 1); w <= std::min(hi_[y], v + 1); ++w)
+        if (const size_t s = index(y, w); d[s] > d[st] + 1) {
+          d[s] = d[st] + 1;
+          queue_.push_back(s);
+        }
+    }
+  }
+
+  bool on_ = false;
+  std::vector<int32_t> lo_, hi_, offset_, cell_of_, after_, before_;
+  std::vector<size_t> queue_;
+  std::vector<std::pair<int32_t, size_t>> sources_;
+};
+
+RelaxedDistances& relaxed_distances() {
+  static thread_local RelaxedDistances d;
+  return d;
+}
+
 struct Node {
   int64_t time;  ///< arrival: the robot is here at the start of tick `time`
   int64_t from;  ///< the safe interval it arrived in: [from, until]
@@ -172,6 +284,13 @@ class Search {
     const int32_t climb = std::max(best_nb_, stand_height_ - 1);
     min_in_ = outside_ok_ ? 0 : 1 + climb;
     out_after_ = climb + 1;
+    // A block action from the reservoir side needs no walk at all, so the
+    // whole-grid search for bounds would cost more than it could save.
+    if (outside_ok_)
+      relaxed_.disable();
+    else
+      relaxed_.compute(table, req.earliest, req.evacuate() ? kOff : req.cell, stand_height_,
+                       target_height + delta_);
     // Entries in order of the least a trip through them can still need:
     // the reservoir's successors are generated lazily in that order (see
     // expand_entries), since most of a large workspace's boundary is never
@@ -250,7 +369,8 @@ class Search {
   }
   int64_t heuristic_after(int32_t cell, int32_t h) const {
     if (cell == kOff) return 0;
-    return std::max(boundary_distance(g_, cell), h - 1) + 1;
+    return std::max<int64_t>(std::max(boundary_distance(g_, cell), h - 1) + 1,
+                             relaxed_.after(cell, h));
   }
   int64_t heuristic_before(int32_t cell, int32_t h) const {
     if (cell == kOff) return outside_ok_ ? 1 : min_in_ + 1 + out_after_;
@@ -259,7 +379,7 @@ class Search {
         std::abs(g_.row(cell) - g_.row(req_.cell)) + std::abs(g_.col(cell) - g_.col(req_.cell));
     int64_t rest = std::max<int64_t>({man - 1, std::abs(h - stand_height_), 0}) + 1 + out_after_;
     if (outside_ok_) rest = std::min(rest, out + 1);
-    return rest;
+    return std::max<int64_t>(rest, relaxed_.before(cell, h));
   }
   int32_t height_of(const Node& n) const {
     return n.cell == kOff ? 0 : t_.height(n.cell, n.time) + own_delta(n.cell, n.acted);
@@ -282,7 +402,9 @@ class Search {
     }
     // A trip through this state ends at f or later: if that cannot beat the
     // bound, the state need not be kept at all.
-    const int64_t f = (n.time - t0_) + heuristic(n.cell, height_of(n), n.acted, n.time);
+    const int64_t h = heuristic(n.cell, height_of(n), n.acted, n.time);
+    if (h >= RelaxedDistances::kUnreachable) return;  // no way on from here, on any heights
+    const int64_t f = (n.time - t0_) + h;
     if (f + t0_ >= end_before_) return;
     auto [b, fresh] = seen_.find_or_insert(key(n));
     if (!fresh && (b->closed || std::pair(b->time, b->on_grid) <= std::pair(n.time, n.on_grid)))
@@ -351,7 +473,9 @@ class Search {
   // least that f, so states still leave the open list in f order, and the
   // search finds the same trips while pushing only the entries it needs.
   void push_entries() {
-    if (entry_next_ >= entries_.size()) return;
+    if (entry_next_ >= entries_.size() ||
+        entries_[entry_next_].first >= RelaxedDistances::kUnreachable)
+      return;
     const int64_t t = nodes_[entry_parent_].time;
     const int64_t f = (t + 1 - t0_) + entries_[entry_next_].first;
     if (f + t0_ < end_before_) open_.emplace(f, 0, -(t + 1), kEntries);
@@ -417,6 +541,7 @@ class Search {
   size_t entry_next_ = 0;
   int32_t entry_parent_ = -1;
   IntervalCache& scratch_ = interval_cache();
+  RelaxedDistances& relaxed_ = relaxed_distances();
   SeenTable& seen_ = seen_table();
   using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;

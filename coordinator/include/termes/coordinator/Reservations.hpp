@@ -23,6 +23,9 @@ class Reservations {
   const Grid& grid() const { return grid_; }
   /// Height of `cell` at the start of tick `time`, counting promised actions.
   int32_t height(int32_t cell, int64_t time) const;
+  /// The lowest and highest height of `cell` from time `from` on, counting
+  /// promised actions: a walk from then on meets no other height there.
+  std::pair<int32_t, int32_t> height_range(int32_t cell, int64_t from) const;
   /// The robot on `cell` at the start of tick `time`, or kNobody. A parked
   /// robot occupies its cell at every time.
   int32_t occupant(int32_t cell, int64_t time) const;
