@@ -596,7 +596,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   benchc
       ->add_option("--time-limit", bench_options.search_seconds,
-                   "quality, robots: seconds per tree search")
+                   "quality: seconds per tree search (robots searches a fixed number of moves)")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   benchc->add_option("--instances", bench_options.instances, "quality: instances per 15x15 row")

@@ -29,6 +29,14 @@ namespace {
 constexpr std::array<int32_t, 7> kTeams = {1, 2, 3, 4, 8, 16, 32};
 // Team sizes at which the tree is chosen for the team.
 constexpr std::array<int32_t, 5> kTreeTeams = {1, 2, 3, 4, 8};
+// The team table's tree searches run on a move budget, not a time limit:
+// trees found in a second differed from run to run and from K to K (Eiffel
+// with 8 robots chose trees of 1631 and 1792 ticks in two runs), so the
+// team speed-up compared different trees. 150,000 moves per thread find
+// the same block counts as a second did (Eiffel 269, Empire State 362) in
+// about 0.4 s.
+constexpr int64_t kTeamSearchMoves = 150000;
+constexpr int32_t kTeamSearchThreads = 2;
 
 struct Instance {
   std::string name;
@@ -170,10 +178,11 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
              "\nTree choice for the team (--objective makespan) at K = 1, 2, 3, 4 and 8: every "
              "strategy but tbt, simulated; rmst's single trunk against the fastest tree. "
              "team speed-up = best makespan with 1 robot / best makespan with K, each over "
-             "the same trees (three searched trees, seeds 1 to 3, planned anew each time "
-             "with a {:.0f} s limit each). LB is the chosen plan's own bound, as in the table "
-             "above; the chosen schedule is simulated again and checked.\n\n",
-             options.search_seconds);
+             "the same trees (three searched trees, seeds 1 to 3, {} moves per thread on {} "
+             "threads each, so the same trees for every K, in every run and on every machine). "
+             "LB is the chosen plan's own bound, as in the table above; the chosen schedule is "
+             "simulated again and checked.\n\n",
+             kTeamSearchMoves, kTeamSearchThreads);
   fmt::print(out,
              "| Instance | K | rmst ops | rmst makespan | best tree | its ops | its makespan | "
              "its LB | makespan/LB | gain | team speed-up | legal |\n");
@@ -186,7 +195,8 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
       progress.update(done / total, fmt::format("choosing a tree for {}, K = {}", inst.name, k));
       std::vector<sim::TreeTrial> trials;
       planner::PlannerOptions base;
-      base.search.time_limit_seconds = options.search_seconds;
+      base.search.iterations = kTeamSearchMoves;
+      base.search.threads = kTeamSearchThreads;
       const Plan best = sim::plan_for_makespan(inst.input, base, {.robots = k}, &trials);
       ++done;
       progress.done();
