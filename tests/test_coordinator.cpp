@@ -292,6 +292,18 @@ coordinator::TripRequest random_request(const coordinator::Reservations& table, 
   return {robot, op, cell, static_cast<int64_t>(rng.next() % 8)};
 }
 
+// A random 5x5 world with the trips of 8 robots promised on it, one after
+// another (random_request each).
+coordinator::Reservations random_promises(uint64_t seed, SplitMix64& rng) {
+  coordinator::Reservations table(Grid{5, 5}, random_structure(5, 5, 3, 0.3, seed));
+  for (int32_t robot = 0; robot < 8; ++robot) {
+    const coordinator::TripRequest q = random_request(table, rng, robot);
+    if (auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30))
+      coordinator::reserve_trip(table, robot, *trip, q.earliest);
+  }
+  return table;
+}
+
 TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
   // Robots promised one after another on random small worlds: every trip
   // replays legally against the table it was planned on, and comes back
@@ -441,15 +453,9 @@ TEST(Reservations, AHeightRangeHoldsEveryHeightFromThenOn) {
   // time, on random promises.
   int64_t changed = 0;
   for (uint64_t seed = 1; seed <= 12; ++seed) {
-    const HeightMap start = random_structure(5, 5, 3, 0.3, seed);
-    const Grid g{5, 5};
-    coordinator::Reservations table(g, start);
     SplitMix64 rng(seed);
-    for (int32_t robot = 0; robot < 8; ++robot) {
-      const coordinator::TripRequest q = random_request(table, rng, robot);
-      if (auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30))
-        coordinator::reserve_trip(table, robot, *trip, q.earliest);
-    }
+    coordinator::Reservations table = random_promises(seed, rng);
+    const Grid& g = table.grid();
     const int64_t horizon = table.quiet_from() + 2;
     for (int32_t c = 0; c < g.cells(); ++c)
       for (int64_t t = 0; t <= horizon; ++t) {
@@ -472,15 +478,9 @@ TEST(Reservations, AGhostIsAnsweredAsIfReleased) {
   // that has really released it.
   int64_t compared = 0, differs = 0;
   for (uint64_t seed = 1; seed <= 12; ++seed) {
-    const HeightMap start = random_structure(5, 5, 3, 0.3, seed);
-    const Grid g{5, 5};
-    coordinator::Reservations table(g, start);
     SplitMix64 rng(seed);
-    for (int32_t robot = 0; robot < 8; ++robot) {
-      const coordinator::TripRequest q = random_request(table, rng, robot);
-      if (auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30))
-        coordinator::reserve_trip(table, robot, *trip, q.earliest);
-    }
+    coordinator::Reservations table = random_promises(seed, rng);
+    const Grid& g = table.grid();
     const int64_t horizon = table.quiet_from() + 2;
     std::vector<std::pair<int64_t, int64_t>> a, b;
     for (int32_t robot = 0; robot < 8; ++robot) {
