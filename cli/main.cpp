@@ -404,19 +404,19 @@ int run_sim(SimArgs args, bool tree_given) {
   };
   print_summary(
       out,
-      fmt::format(
-          "robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
-          "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
-          "critical_path={} "
-          "reassignments={} resumptions={} quiet_waits={} convoys={} order={} candidates={} "
-          "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
-          res.schedule.robots, plan.tree, res.operations, res.schedule.makespan, res.lower_bound,
-          ratio(res.schedule.makespan, res.lower_bound), res.uncongested, solo_makespan,
-          ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
-          res.critical_path_ticks, res.stats.reassignments, res.resumptions, res.stats.quiet_waits,
-          res.stats.convoys, res.order == sim::TaskOrder::Layers ? "layers" : "urgency",
-          res.candidates, res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3,
-          checked),
+      fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
+                  "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
+                  "critical_path={} "
+                  "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} order={} "
+                  "candidates={} "
+                  "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
+                  res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
+                  res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), res.uncongested,
+                  solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
+                  res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
+                  res.stats.quiet_waits, res.stats.convoys, res.stats.retreats,
+                  res.order == sim::TaskOrder::Layers ? "layers" : "urgency", res.candidates,
+                  res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
       args.json);
   return 0;
 }
@@ -560,6 +560,11 @@ int main(int argc, char** argv) {
                    "Robots on the grid that one tick's trips may ask to wait for them (convoys); "
                    "0 = none")
       ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  simc->add_option("--convoy-retreat", sim_args.options.coordinator.convoy_retreat_steps,
+                   "Most moves a convoy's leader may walk on up a one-lane ramp to wait out of "
+                   "the way; below 2, it waits on its cell or a neighbour")
+      ->check(CLI::Range(0, 16))
       ->capture_default_str();
   simc->add_option("--order", sim_args.order,
                    "Ready tasks by critical-path urgency, by layers (adds lowest first, removes "

@@ -563,3 +563,101 @@ TEST(Coordinator, ARestartFreesRobotsParkedBehindOthersOnAWindingRamp) {
 
 }  // namespace
 }  // namespace termes
+
+namespace termes {
+namespace {
+
+TEST(Reservations, HeightsBetweenHoldWhateverPromisesAreKept) {
+  // A convoy leader's way back must stay walkable if some promised blocks
+  // never come (a restart drops them all), so the span must hold the
+  // height of every subset of the changes in the window, at every time in
+  // it: checked by enumerating the subsets.
+  int64_t windows = 0, wider = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    SplitMix64 rng(seed);
+    const coordinator::Reservations table = random_promises(seed, rng);
+    const Grid& g = table.grid();
+    const int64_t horizon = table.quiet_from() + 2;
+    for (int32_t c = 0; c < g.cells(); ++c)
+      for (int64_t from = 0; from <= horizon; from += 3)
+        for (int64_t to = from; to <= horizon; to += 5) {
+          std::vector<int32_t> deltas;
+          for (int64_t u = from; u < to; ++u)
+            if (const int32_t d = table.height(c, u + 1) - table.height(c, u); d != 0)
+              deltas.push_back(d);
+          ASSERT_LT(deltas.size(), 20U);
+          const int32_t start = table.height(c, from);
+          int32_t lo = start, hi = start;
+          for (uint32_t subset = 0; subset < (1U << deltas.size()); ++subset) {
+            int32_t h = start;
+            for (size_t i = 0; i < deltas.size(); ++i)
+              if (subset >> i & 1U) h += deltas[i];
+            lo = std::min(lo, h);
+            hi = std::max(hi, h);
+          }
+          EXPECT_EQ(table.heights_between(c, from, to), std::make_pair(lo, hi))
+              << "seed " << seed << " cell " << c << " from " << from << " to " << to;
+          ++windows;
+          wider += lo != hi;
+        }
+  }
+  EXPECT_GT(windows, 1000);
+  EXPECT_GT(wider, 100);  // the windows really hold changes
+}
+
+// Row 1 of a 3 x 16 grid between walls too high to climb, closed at the
+// right: (1,0) is the only way in. One robot places on (1,11) from (1,10);
+// the next stands on that block to place on (1,12). The first is in the
+// second's way on its cell and on every neighbour it could step to, so
+// only walking on, to (1,13), lets the second come up behind it.
+Plan dead_end_plan() {
+  Plan p;
+  p.tree = "dead end";
+  p.workspace = Grid{3, 16};
+  HeightMap start = HeightMap::Zero(3, 16);
+  start.row(0).setConstant(3);
+  start.row(2).setConstant(3);
+  start(1, 14) = start(1, 15) = 3;
+  start(1, 12) = start(1, 13) = 1;
+  p.initial = start;
+  p.parent.assign(48, kReservoir);
+  auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
+  for (int c = 1; c <= 14; ++c) p.parent[cell(1, c)] = cell(1, c - 1);
+  std::vector<int32_t> route;
+  for (int c = 0; c <= 10; ++c) route.push_back(cell(1, c));
+  p.add_routed(Op::Add, cell(1, 11), route);
+  route.push_back(cell(1, 11));
+  p.add_routed(Op::Add, cell(1, 12), route);
+  HeightMap target = start;
+  target(1, 11) = 1;
+  target(1, 12) = 2;
+  p.input = target;
+  return p;
+}
+
+TEST(Coordinator, ALeaderWalksOnUpADeadEndSoTheRobotBehindCanWork) {
+  const Plan plan = dead_end_plan();
+  ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
+  sim::SimOptions with{.robots = 2};
+  sim::SimOptions without = with;
+  without.coordinator.convoy_retreat_steps = 1;
+  const auto a = run_checked(plan, with, "dead end, retreats");
+  const auto b = run_checked(plan, without, "dead end, no retreats");
+  EXPECT_EQ(a.stats.retreats, 1);
+  EXPECT_EQ(b.stats.retreats, 0);
+  // Without a retreat the second robot comes in only once the first is out
+  // (47 ticks); behind it, the two share the lane (30).
+  EXPECT_GE(b.schedule.makespan, 46);
+  EXPECT_LE(a.schedule.makespan, 34);
+  // A restart at any tick drops every promise, the leader's wait and its
+  // way back past the block that may not be there yet, and still leaves
+  // everybody a way out.
+  for (int64_t t = 1; t < a.schedule.makespan; ++t) {
+    sim::SimOptions opts = with;
+    opts.changes = {{t, Kind::Restart}};
+    run_checked(plan, opts, "dead end, restart at " + std::to_string(t));
+  }
+}
+
+}  // namespace
+}  // namespace termes

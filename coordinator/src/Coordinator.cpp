@@ -14,6 +14,8 @@ namespace termes::coordinator {
 namespace {
 // How often the reservation table drops the past.
 constexpr int64_t kForgetEvery = 64;
+// Cells a convoy's leader may retreat to, at most, per try.
+constexpr size_t kRetreats = 8;
 }  // namespace
 
 Coordinator::Coordinator(const Plan& plan, const planner::TaskGraph& graph,
@@ -148,12 +150,73 @@ PlannedTrip Coordinator::plan_for(int32_t robot, int32_t task) const {
 }
 
 namespace {
-// True if no block action is promised on a cell of `back`, a way back from
-// `hold` on, between `hold` and the time the robot steps on it.
-bool way_stays(const Reservations& table, const PlannedTrip& back, int64_t hold) {
-  for (const ScheduleEvent& e : back.events)
-    if (e.action == RobotAction::Move && table.changes_between(e.cell, hold, e.tick + 1))
+// True if every step of `back`, a leader's way back from `cell` at `hold`,
+// is legal whichever of the block actions promised between the hold and
+// the step happen. Then a coordinator that restarts at any time (and drops
+// every promised block), or a robot lost before it places its block, still
+// leaves the leader the rest of its way off the grid.
+bool way_stays(const Reservations& table, int32_t cell, const PlannedTrip& back, int64_t hold) {
+  int32_t at = cell;
+  for (const ScheduleEvent& e : back.events) {
+    if (e.action == RobotAction::Exit) return table.heights_between(at, hold, e.tick).second <= 1;
+    if (e.action != RobotAction::Move) continue;
+    const auto [from_lo, from_hi] = table.heights_between(at, hold, e.tick);
+    const auto [to_lo, to_hi] = table.heights_between(e.cell, hold, e.tick + 1);
+    if (from_hi - to_lo > 1 || to_hi - from_lo > 1) return false;
+    at = e.cell;
+  }
+  return true;
+}
+
+// Cells `leader` can walk to from `cell` on the heights at `time`, from 2
+// to `max_steps` moves away, nearest first, each as the path to it.
+std::vector<std::vector<int32_t>> retreats(const Reservations& table, int32_t cell, int64_t time,
+                                           int32_t max_steps, size_t max_count) {
+  const Grid& g = table.grid();
+  std::vector<int32_t> parent(static_cast<size_t>(g.cells()), kNobody - 1);
+  std::vector<int32_t> steps(static_cast<size_t>(g.cells()), 0);
+  std::vector<int32_t> queue{cell};
+  parent[cell] = kNobody;
+  std::vector<std::vector<int32_t>> out;
+  int32_t nb[4];
+  for (size_t q = 0; q < queue.size() && out.size() < max_count; ++q) {
+    const int32_t c = queue[q];
+    if (steps[c] >= 2) {
+      std::vector<int32_t>& path = out.emplace_back();
+      for (int32_t x = c; x != cell; x = parent[x]) path.push_back(x);
+      std::reverse(path.begin(), path.end());
+    }
+    if (steps[c] == max_steps) continue;
+    for (int i = 0, k = g.neighbours(c, nb); i < k; ++i) {
+      const int32_t y = nb[i];
+      if (parent[y] != kNobody - 1 || std::abs(table.height(y, time) - table.height(c, time)) > 1)
+        continue;
+      parent[y] = c;
+      steps[y] = steps[c] + 1;
+      queue.push_back(y);
+    }
+  }
+  return out;
+}
+
+// Reserves `robot` walking `path` from `cell`, one move per tick from
+// `time` on, if every step is free of others and legal on the heights then.
+bool reserve_walk(Reservations& table, int32_t robot, int32_t cell,
+                  const std::vector<int32_t>& path, int64_t time) {
+  int32_t at = cell;
+  for (size_t i = 0; i < path.size(); ++i) {
+    const int64_t t = time + static_cast<int64_t>(i);
+    const int32_t to = path[i];
+    const int32_t there = table.occupant(to, t + 1);
+    const int32_t swapper = table.occupant(to, t);
+    if ((there != kNobody && there != robot) || table.acted_around(to, t + 1) ||
+        (swapper != kNobody && swapper != robot && table.occupant(at, t + 1) == swapper) ||
+        std::abs(table.height(to, t) - table.height(at, t)) > 1)
       return false;
+    at = to;
+  }
+  for (size_t i = 0; i < path.size(); ++i)
+    table.reserve_position(robot, path[i], time + static_cast<int64_t>(i) + 1);
   return true;
 }
 }  // namespace
@@ -241,10 +304,37 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
       joint.unpark(room[i]);
       back = plan_trip(joint, way_back, options_.convoy_max_expansions,
                        l.free_from + (trip.end - mine->end));
-      // No block may change under the leader's way back between the hold
-      // and its passing: then, whenever a coordinator restarts (and drops
-      // the promised blocks), the rest of that way is still there.
-      if (back && !way_stays(joint, *back, hold)) back.reset();
+      if (back && !way_stays(joint, cell, *back, hold)) back.reset();
+    }
+    // Where the leader must get out of the way further up a one-lane ramp
+    // (the next block of a spiral stands on the one it just placed): it walks
+    // on to a cell a few steps away, waits there while the trip passes, and
+    // comes back behind it.
+    for (const std::vector<int32_t>& path :
+         back ? std::vector<std::vector<int32_t>>{}
+              : retreats(released, cell, hold, options_.convoy_retreat_steps, kRetreats)) {
+      joint = released;
+      if (!reserve_walk(joint, leader, cell, path, hold)) continue;
+      const int32_t room_cell = path.back();
+      const int64_t arrive = hold + static_cast<int64_t>(path.size());
+      joint.park(leader, room_cell);
+      mine = plan_trip(joint, req, options_.convoy_max_expansions, must_end_before);
+      if (!mine) continue;
+      reserve_trip(joint, robot, *mine, now_);
+      joint.unpark(room_cell);
+      back = plan_trip(joint, TripRequest{leader, Op::Add, room_cell, arrive, room_cell},
+                       options_.convoy_max_expansions, l.free_from + (trip.end - mine->end));
+      if (!back) continue;
+      std::vector<ScheduleEvent> walk;
+      for (size_t i = 0; i < path.size(); ++i)
+        walk.push_back(
+            ScheduleEvent{hold + static_cast<int64_t>(i), leader, RobotAction::Move, path[i]});
+      back->events.insert(back->events.begin(), walk.begin(), walk.end());
+      if (!way_stays(joint, cell, *back, hold)) back.reset();
+      if (back) {
+        stats_.retreats++;
+        break;
+      }
     }
     if (!back) continue;
     reserve_trip(joint, leader, *back, hold, cell);

@@ -53,12 +53,19 @@ int64_t Reservations::latest_listed_use(int32_t cell) const {
                   changes_[cell].empty() ? int64_t{-1} : changes_[cell].back().tick);
 }
 
-bool Reservations::changes_between(int32_t cell, int64_t from, int64_t to) const {
-  for (auto it = changes_[cell].rbegin(); it != changes_[cell].rend(); ++it) {
-    if (it->tick < from) break;
-    if (it->tick < to) return true;
+std::pair<int32_t, int32_t> Reservations::heights_between(int32_t cell, int64_t from,
+                                                          int64_t to) const {
+  const int32_t start = height(cell, from);
+  int32_t lo = start, hi = start;
+  int32_t before = base_[cell];
+  for (const Change& c : changes_[cell]) {  // in tick order
+    const int32_t delta = c.height_after - before;
+    before = c.height_after;
+    if (c.tick < from) continue;
+    if (c.tick >= to) break;
+    (delta < 0 ? lo : hi) += delta;
   }
-  return false;
+  return {lo, hi};
 }
 
 bool Reservations::acted_around(int32_t cell, int64_t time) const {

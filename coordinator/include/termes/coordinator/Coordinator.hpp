@@ -35,6 +35,10 @@ struct CoordinatorOptions {
   int64_t convoy_min_wait = 4;
   /// Ticks sooner the trip must be back for a convoy to be worth it.
   int64_t convoy_min_gain = 4;
+  /// Most moves a convoy's leader may walk on, away from the trip, to wait
+  /// out of its way where no neighbour of its cell is (up a spiral ramp);
+  /// below 2, it only ever waits on its cell or a neighbour.
+  int32_t convoy_retreat_steps = 4;
   /// Search effort for each what-if trip of a convoy.
   int64_t convoy_max_expansions = 2000;
 };
@@ -47,6 +51,7 @@ struct CoordinatorStats {
   int64_t reassignments = 0;  ///< unfinished tasks returned to the ready set by a departure
   int64_t evacuations = 0;    ///< robots found on the grid and taken off it
   int64_t convoys = 0;        ///< trips for which a robot out on the grid waited (convoys)
+  int64_t retreats = 0;       ///< convoys whose leader walked on to wait out of the way
 
   CoordinatorStats& operator+=(const CoordinatorStats& o) {
     trips += o.trips;
@@ -56,6 +61,7 @@ struct CoordinatorStats {
     idle_ticks += o.idle_ticks;
     evacuations += o.evacuations;
     convoys += o.convoys;
+    retreats += o.retreats;
     return *this;
   }
   int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
@@ -90,11 +96,15 @@ struct CoordinatorStats {
 /// part of a promise that nothing has been built on: the way back of a
 /// robot out on the grid. That robot (the leader) then holds its cell from
 /// its action on, the new trip is planned around it, and the leader's way
-/// back is planned again, around everything. The coordinator keeps this if
-/// the new trip gains more time than the leader loses, and if no block is
-/// promised on a cell of the leader's new way back between its hold and its
-/// passing (so that a restart, which drops promised blocks, can still take
-/// the leader off). Only the leader's
+/// back is planned again, around everything. Where the new trip needs the
+/// leader's cell and every neighbour, as on a spiral ramp whose next block
+/// stands on the one the leader just placed, the leader first walks on, a
+/// few steps up the ramp, and waits there. The coordinator keeps this if
+/// the new trip gains more time than the leader loses, and if every step of
+/// the leader's new way back is legal whichever blocks promised between its
+/// hold and that step are built (so that a restart, which drops promised
+/// blocks, or a robot lost before it builds its block, still leaves the
+/// leader a way off). Only the leader's
 /// own future positions change, and they are planned around every other
 /// promise, so all stay pairwise free of conflicts.
 class Coordinator {

@@ -37,8 +37,11 @@ class Reservations {
   /// last span ends at the largest int64_t.
   void free_times(int32_t cell, int64_t from, int32_t robot,
                   std::vector<std::pair<int64_t, int64_t>>& out) const;
-  /// True if a block action on `cell` is promised for a tick in [from, to).
-  bool changes_between(int32_t cell, int64_t from, int64_t to) const;
+  /// The lowest and highest height `cell` can have at a time in [from, to]
+  /// if any subset of the block actions promised for ticks in [from, to)
+  /// happens: what a walk there can rely on when promises may be dropped
+  /// (a restart) or never kept (a robot lost).
+  std::pair<int32_t, int32_t> heights_between(int32_t cell, int64_t from, int64_t to) const;
   /// Latest time at which a promised walk or action depends on `cell`'s height.
   int64_t last_use(int32_t cell) const {
     return ghost_ == kNobody ? last_use_[cell] : latest_listed_use(cell);
