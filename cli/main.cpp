@@ -566,6 +566,8 @@ int main(int argc, char** argv) {
                    "the way; below 2, it waits on its cell or a neighbour")
       ->check(CLI::Range(0, 16))
       ->capture_default_str();
+  simc->add_flag("!--no-convoy-pairs", sim_args.options.coordinator.convoy_pairs,
+                 "Never let two leaders retreat together for the robot behind them");
   simc->add_option("--order", sim_args.order,
                    "Ready tasks by critical-path urgency, by layers (adds lowest first, removes "
                    "highest first), or faster: simulate both, each with 4 candidate tasks per "

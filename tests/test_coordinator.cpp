@@ -475,7 +475,7 @@ TEST(Reservations, AHeightRangeHoldsEveryHeightFromThenOn) {
 TEST(Reservations, AGhostIsAnsweredAsIfReleased) {
   // Random promises on small worlds; then, for each robot and a time, the
   // table with that robot ghosted answers every question exactly as a copy
-  // that has really released it.
+  // that has really released it; and so with two robots ghosted.
   int64_t compared = 0, differs = 0;
   for (uint64_t seed = 1; seed <= 12; ++seed) {
     SplitMix64 rng(seed);
@@ -504,6 +504,22 @@ TEST(Reservations, AGhostIsAnsweredAsIfReleased) {
       for (int32_t c = 0; c < g.cells(); ++c)
         for (int64_t t = from; t <= horizon; ++t)
           differs += table.occupant(c, t) != released.occupant(c, t);
+      // Two at once, as for a pair of convoy leaders.
+      const int32_t other = (robot + 3) % 8;
+      const auto other_from = static_cast<int64_t>(rng.next() % static_cast<uint64_t>(horizon));
+      released.release(other, other_from);
+      table.ghost(robot, from);
+      table.ghost(other, other_from);
+      for (int32_t c = 0; c < g.cells(); ++c) {
+        EXPECT_EQ(table.last_use(c), released.last_use(c)) << "seed " << seed << " cell " << c;
+        for (int64_t t = 0; t <= horizon; ++t) {
+          EXPECT_EQ(table.occupant(c, t), released.occupant(c, t));
+          table.free_times(c, t, other, a);
+          released.free_times(c, t, other, b);
+          EXPECT_EQ(a, b) << "seed " << seed << " cell " << c << " time " << t;
+        }
+      }
+      table.unghost();
     }
   }
   EXPECT_GT(compared, 10000);
@@ -531,7 +547,8 @@ TEST(Coordinator, ConvoysShareTheEiffelTowersOneLaneRamp) {
 
 TEST(Coordinator, ARestartMidConvoyStrandsNobody) {
   // Restarts every 37 ticks through a build full of convoys: each drops
-  // every promise, including a leader's wait and its way back, and takes
+  // every promise, including a leader's wait (on its cell, a neighbour, or
+  // a few steps on up the ramp) and its way back, and takes
   // every robot off the grid from where it stands. The build completes,
   // legal, with every block placed once.
   const Plan plan =
@@ -539,6 +556,7 @@ TEST(Coordinator, ARestartMidConvoyStrandsNobody) {
   sim::SimOptions opts{.robots = 8};
   const auto base = sim::simulate(plan, opts);
   ASSERT_GT(base.stats.convoys, 0);
+  ASSERT_GT(base.stats.pair_retreats, 0);  // leaders that walked on, two at a time
   for (int64_t t = 11; t < base.schedule.makespan; t += 37)
     opts.changes.push_back({t, Kind::Restart});
   const auto r = run_checked(plan, opts, "eiffel restarts");
@@ -657,6 +675,22 @@ TEST(Coordinator, ALeaderWalksOnUpADeadEndSoTheRobotBehindCanWork) {
     opts.changes = {{t, Kind::Restart}};
     run_checked(plan, opts, "dead end, restart at " + std::to_string(t));
   }
+}
+
+TEST(Coordinator, TwoLeadersRetreatTogetherUpTheEiffelTowersSpiral) {
+  // Up the spire's spiral, the next block stands on the one just placed, so
+  // a robot right behind two others needs both out of its way. Letting them
+  // walk on together shortens the build; every schedule stays legal.
+  const Plan plan =
+      planner::make_plan(read_structure(std::string(TERMES_DATA_DIR) + "/eiffel.txt"));
+  sim::SimOptions with{.robots = 4};
+  sim::SimOptions without = with;
+  without.coordinator.convoy_pairs = false;
+  const auto a = run_checked(plan, with, "eiffel, pairs");
+  const auto b = run_checked(plan, without, "eiffel, no pairs");
+  EXPECT_GT(a.stats.pair_retreats, 0);
+  EXPECT_EQ(b.stats.pair_retreats, 0);
+  EXPECT_LT(a.schedule.makespan, b.schedule.makespan);
 }
 
 }  // namespace

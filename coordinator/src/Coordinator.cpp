@@ -246,22 +246,20 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
   }
   std::sort(leaders.begin(), leaders.end(),
             [&](int32_t a, int32_t b) { return robots_[a].free_from > robots_[b].free_from; });
+  std::vector<int32_t> all_leaders = leaders;
   if (static_cast<int32_t>(leaders.size()) > convoy_tries_left_)
     leaders.resize(static_cast<size_t>(std::max(convoy_tries_left_, 0)));
   const TripRequest req = request(robot, task);
+  bool tried_one = false;
   for (int32_t leader : leaders) {
     --convoy_tries_left_;
     Robot& l = robots_[leader];
     // The leader holds where it is once it has acted, instead of walking
     // back at once: its events from `hold` on are its way back.
     const int64_t hold = std::max(now_, l.act_tick + 1);
-    int32_t cell = kNobody;  // trips with an action start in the reservoir
-    for (const ScheduleEvent& e : l.events_all) {
-      if (e.tick >= hold) break;
-      if (e.action == RobotAction::Enter || e.action == RobotAction::Move) cell = e.cell;
-      if (e.action == RobotAction::Exit) cell = kNobody;
-    }
+    const int32_t cell = cell_at(leader, hold);
     if (cell == kNobody) continue;  // acted from outside, or already back
+    tried_one = true;
     // It is on `cell` at time `hold` in any case; later is open. With its
     // way back gone altogether, does the trip gain? If not, holding the
     // leader anywhere cannot help either.
@@ -276,7 +274,7 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
     // enough to make up for the most the trip can gain.
     const TripRequest way_back{leader, Op::Add, cell, hold, cell};
     if (!plan_trip(released, way_back, options_.convoy_max_expansions,
-                   l.free_from + (trip.end - free_run->end)))
+                   l.free_from + (trip.end - free_run->end) + 1))
       continue;
     // Where the new trip leaves the leader room: its cell, or a neighbour
     // it can step to (the way back is planned from its cell in any case).
@@ -303,51 +301,148 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
       reserve_trip(joint, robot, *mine, now_);
       joint.unpark(room[i]);
       back = plan_trip(joint, way_back, options_.convoy_max_expansions,
-                       l.free_from + (trip.end - mine->end));
+                       l.free_from + (trip.end - mine->end) + 1);
       if (back && !way_stays(joint, cell, *back, hold)) back.reset();
     }
-    // Where the leader must get out of the way further up a one-lane ramp
-    // (the next block of a spiral stands on the one it just placed): it walks
-    // on to a cell a few steps away, waits there while the trip passes, and
-    // comes back behind it.
-    for (const std::vector<int32_t>& path :
-         back ? std::vector<std::vector<int32_t>>{}
-              : retreats(released, cell, hold, options_.convoy_retreat_steps, kRetreats)) {
-      joint = released;
-      if (!reserve_walk(joint, leader, cell, path, hold)) continue;
-      const int32_t room_cell = path.back();
-      const int64_t arrive = hold + static_cast<int64_t>(path.size());
-      joint.park(leader, room_cell);
-      mine = plan_trip(joint, req, options_.convoy_max_expansions, must_end_before);
-      if (!mine) continue;
-      reserve_trip(joint, robot, *mine, now_);
-      joint.unpark(room_cell);
-      back = plan_trip(joint, TripRequest{leader, Op::Add, room_cell, arrive, room_cell},
-                       options_.convoy_max_expansions, l.free_from + (trip.end - mine->end));
-      if (!back) continue;
-      std::vector<ScheduleEvent> walk;
-      for (size_t i = 0; i < path.size(); ++i)
-        walk.push_back(
-            ScheduleEvent{hold + static_cast<int64_t>(i), leader, RobotAction::Move, path[i]});
-      back->events.insert(back->events.begin(), walk.begin(), walk.end());
-      if (!way_stays(joint, cell, *back, hold)) back.reset();
-      if (back) {
-        stats_.retreats++;
-        break;
-      }
+    if (!back) {
+      // Where no neighbour will do, the leader retreats (see try_retreat).
+      if (try_retreat(robot, req, trip, {Leader{leader, hold, cell}})) return true;
+      continue;
     }
-    if (!back) continue;
     reserve_trip(joint, leader, *back, hold, cell);
     table_ = std::move(joint);
-    while (!l.events.empty() && l.events.back().tick >= hold) l.events.pop_back();
-    while (!l.events_all.empty() && l.events_all.back().tick >= hold) l.events_all.pop_back();
-    l.events.insert(l.events.end(), back->events.begin(), back->events.end());
-    l.events_all.insert(l.events_all.end(), back->events.begin(), back->events.end());
-    l.free_from = back->end;
+    revise_way_back(leader, hold, *back);
     stats_.convoys++;
     stats_.expansions += mine->expansions + back->expansions;
     trip = std::move(*mine);
     return true;
+  }
+  // A robot right behind two others up a spiral needs both out of its way:
+  // the two that act last (the chain's last two steps) retreat together.
+  if (options_.convoy_pairs && tried_one && all_leaders.size() >= 2) {
+    std::partial_sort(
+        all_leaders.begin(), all_leaders.begin() + 2, all_leaders.end(),
+        [&](int32_t a, int32_t b) { return robots_[a].act_tick > robots_[b].act_tick; });
+    std::vector<Leader> pair;
+    for (int i = 0; i < 2; ++i) {
+      const int32_t k = all_leaders[static_cast<size_t>(i)];
+      const int64_t hold = std::max(now_, robots_[k].act_tick + 1);
+      const int32_t cell = cell_at(k, hold);
+      if (cell == kNobody) return false;
+      pair.push_back(Leader{k, hold, cell});
+    }
+    // Standing on the nearer one's block, the trip acts 2 ticks after it at
+    // the soonest; only a trip that waits well beyond that can gain.
+    if (trip.action_tick - (robots_[pair[0].robot].act_tick + 2) < options_.convoy_min_gain)
+      return false;
+    return try_retreat(robot, req, trip, pair);
+  }
+  return false;
+}
+
+int32_t Coordinator::cell_at(int32_t robot, int64_t time) const {
+  int32_t cell = kNobody;  // trips with an action start in the reservoir
+  for (const ScheduleEvent& e : robots_[robot].events_all) {
+    if (e.tick >= time) break;
+    if (e.action == RobotAction::Enter || e.action == RobotAction::Move) cell = e.cell;
+    if (e.action == RobotAction::Exit) cell = kNobody;
+  }
+  return cell;
+}
+
+void Coordinator::revise_way_back(int32_t leader, int64_t hold, const PlannedTrip& back) {
+  Robot& l = robots_[leader];
+  while (!l.events.empty() && l.events.back().tick >= hold) l.events.pop_back();
+  while (!l.events_all.empty() && l.events_all.back().tick >= hold) l.events_all.pop_back();
+  l.events.insert(l.events.end(), back.events.begin(), back.events.end());
+  l.events_all.insert(l.events_all.end(), back.events.begin(), back.events.end());
+  l.free_from = back.end;
+}
+
+bool Coordinator::try_retreat(int32_t robot, const TripRequest& req, PlannedTrip& trip,
+                              const std::vector<Leader>& leaders) {
+  const size_t n = leaders.size();
+  const int64_t must_end_before = trip.end - options_.convoy_min_gain + 1;
+  // With them all gone from their holds on, would the trip gain at all? (A
+  // single leader's caller has asked already.)
+  if (n > 1) {
+    for (const Leader& l : leaders) table_.ghost(l.robot, l.hold + 1);
+    const bool gains =
+        plan_trip(table_, req, options_.convoy_max_expansions, must_end_before).has_value();
+    table_.unghost();
+    if (!gains) return false;
+  }
+  Reservations released = table_;
+  int64_t budget = trip.end;  // the return times may sum to no more than now
+  for (const Leader& l : leaders) {
+    released.release(l.robot, l.hold + 1);
+    budget += robots_[l.robot].free_from;
+  }
+  // Where each can wait: the one nearest the trip tries the nearest cells
+  // first; the deeper ones the farthest, to leave room in between.
+  std::vector<std::vector<std::vector<int32_t>>> rooms(n);
+  for (size_t i = 0; i < n; ++i) {
+    rooms[i] = retreats(released, leaders[i].cell, leaders[i].hold, options_.convoy_retreat_steps,
+                        kRetreats);
+    if (i > 0) std::reverse(rooms[i].begin(), rooms[i].end());
+    if (n > 1 && rooms[i].size() > kRetreats / 2) rooms[i].resize(kRetreats / 2);
+    if (rooms[i].empty()) return false;
+  }
+  std::vector<size_t> pick(n, 0);  // an odometer over every choice of rooms
+  for (bool more = true; more;) {
+    Reservations joint = released;
+    bool walked = true;
+    for (size_t i = n; i-- > 0 && walked;) {  // the deepest first
+      const Leader& l = leaders[i];
+      const std::vector<int32_t>& path = rooms[i][pick[i]];
+      walked = reserve_walk(joint, l.robot, l.cell, path, l.hold);
+      if (walked) joint.park(l.robot, path.back());
+    }
+    std::optional<PlannedTrip> mine;
+    if (walked) mine = plan_trip(joint, req, options_.convoy_max_expansions, must_end_before);
+    std::vector<PlannedTrip> backs;
+    if (mine) {
+      reserve_trip(joint, robot, *mine, now_);
+      int64_t spent = mine->end;
+      for (size_t i = 0; i < n; ++i) {  // the nearest first: it is the first out
+        const Leader& l = leaders[i];
+        const std::vector<int32_t>& path = rooms[i][pick[i]];
+        const int64_t arrive = l.hold + static_cast<int64_t>(path.size());
+        int64_t others = 0;  // the least the ones still waiting can take
+        for (size_t k = i + 1; k < n; ++k)
+          others += leaders[k].hold + static_cast<int64_t>(rooms[k][pick[k]].size()) + 1;
+        joint.unpark(path.back());
+        auto back =
+            plan_trip(joint, TripRequest{l.robot, Op::Add, path.back(), arrive, path.back()},
+                      options_.convoy_max_expansions, budget - spent - others + 1);
+        if (!back) break;
+        std::vector<ScheduleEvent> walk;
+        for (size_t j = 0; j < path.size(); ++j)
+          walk.push_back(
+              ScheduleEvent{l.hold + static_cast<int64_t>(j), l.robot, RobotAction::Move, path[j]});
+        back->events.insert(back->events.begin(), walk.begin(), walk.end());
+        if (!way_stays(joint, l.cell, *back, l.hold)) break;
+        reserve_trip(joint, l.robot, *back, l.hold, l.cell);
+        spent += back->end;
+        backs.push_back(std::move(*back));
+      }
+    }
+    if (backs.size() == n) {
+      table_ = std::move(joint);
+      for (size_t i = 0; i < n; ++i) {
+        revise_way_back(leaders[i].robot, leaders[i].hold, backs[i]);
+        stats_.expansions += backs[i].expansions;
+      }
+      stats_.convoys++;
+      stats_.retreats += static_cast<int64_t>(n);
+      if (n > 1) stats_.pair_retreats++;
+      stats_.expansions += mine->expansions;
+      trip = std::move(*mine);
+      return true;
+    }
+    size_t d = 0;  // next choice
+    while (d < n && ++pick[d] == rooms[d].size()) pick[d++] = 0;
+    more = d < n;
   }
   return false;
 }

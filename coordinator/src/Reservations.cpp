@@ -108,8 +108,15 @@ void Reservations::free_times(int32_t cell, int64_t from, int32_t robot,
   out.emplace_back(next_free, std::numeric_limits<int64_t>::max());
 }
 
+void Reservations::ghost(int32_t robot, int64_t time) {
+  if (ghosts_ == 2) throw std::logic_error("reservation: more than two robots ghosted");
+  ghost_[ghosts_] = robot;
+  ghost_from_[ghosts_] = time;
+  ++ghosts_;
+}
+
 void Reservations::reserve_position(int32_t robot, int32_t cell, int64_t time) {
-  if (ghost_ != kNobody) throw std::logic_error("reservation: a promise while a robot is ghosted");
+  if (ghosts_ != 0) throw std::logic_error("reservation: a promise while a robot is ghosted");
   auto& s = stays_[cell];
   auto it = std::lower_bound(s.begin(), s.end(), time,
                              [](const Stay& a, int64_t t) { return a.time < t; });
@@ -120,7 +127,7 @@ void Reservations::reserve_position(int32_t robot, int32_t cell, int64_t time) {
 }
 
 void Reservations::reserve_action(int32_t cell, int64_t tick, int32_t delta) {
-  if (ghost_ != kNobody) throw std::logic_error("reservation: a promise while a robot is ghosted");
+  if (ghosts_ != 0) throw std::logic_error("reservation: a promise while a robot is ghosted");
   if (tick <= last_use_[cell])
     throw std::logic_error("reservation: a block action before a promised use of its cell");
   const int32_t before = height(cell, tick + 1);
@@ -129,7 +136,7 @@ void Reservations::reserve_action(int32_t cell, int64_t tick, int32_t delta) {
 }
 
 void Reservations::release(int32_t robot, int64_t time) {
-  if (ghost_ != kNobody) throw std::logic_error("reservation: release() while a robot is ghosted");
+  if (ghosts_ != 0) throw std::logic_error("reservation: release() while a robot is ghosted");
   for (int32_t c = 0; c < grid_.cells(); ++c) {
     auto& s = stays_[c];
     const auto end = std::remove_if(

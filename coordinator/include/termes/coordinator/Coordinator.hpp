@@ -39,6 +39,9 @@ struct CoordinatorOptions {
   /// out of its way where no neighbour of its cell is (up a spiral ramp);
   /// below 2, it only ever waits on its cell or a neighbour.
   int32_t convoy_retreat_steps = 4;
+  /// Where a trip needs two leaders out of its way (the two last steps of a
+  /// spiral), both may retreat together.
+  bool convoy_pairs = true;
   /// Search effort for each what-if trip of a convoy.
   int64_t convoy_max_expansions = 2000;
 };
@@ -51,7 +54,8 @@ struct CoordinatorStats {
   int64_t reassignments = 0;  ///< unfinished tasks returned to the ready set by a departure
   int64_t evacuations = 0;    ///< robots found on the grid and taken off it
   int64_t convoys = 0;        ///< trips for which a robot out on the grid waited (convoys)
-  int64_t retreats = 0;       ///< convoys whose leader walked on to wait out of the way
+  int64_t retreats = 0;       ///< leaders that walked on to wait out of a convoy's way
+  int64_t pair_retreats = 0;  ///< convoys in which two leaders retreated together
 
   CoordinatorStats& operator+=(const CoordinatorStats& o) {
     trips += o.trips;
@@ -62,6 +66,7 @@ struct CoordinatorStats {
     evacuations += o.evacuations;
     convoys += o.convoys;
     retreats += o.retreats;
+    pair_retreats += o.pair_retreats;
     return *this;
   }
   int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
@@ -99,8 +104,10 @@ struct CoordinatorStats {
 /// back is planned again, around everything. Where the new trip needs the
 /// leader's cell and every neighbour, as on a spiral ramp whose next block
 /// stands on the one the leader just placed, the leader first walks on, a
-/// few steps up the ramp, and waits there. The coordinator keeps this if
-/// the new trip gains more time than the leader loses, and if every step of
+/// few steps up the ramp, and waits there; a robot right behind two such
+/// leaders has both walk on together. The coordinator keeps this if the new
+/// trip comes back sooner and the return times of all sum to no more than
+/// before, and if every step of
 /// the leader's new way back is legal whichever blocks promised between its
 /// hold and that step are built (so that a restart, which drops promised
 /// blocks, or a robot lost before it builds its block, still leaves the
@@ -161,6 +168,23 @@ class Coordinator {
   /// comment). On success `trip` is the new trip, already in the table
   /// with the leader's new way back, and it returns true.
   bool try_convoy(int32_t robot, int32_t task, PlannedTrip& trip);
+  /// A robot out on the grid whose way back a convoy revises: it is on
+  /// `cell` at time `hold`, and its events from then on are its way back.
+  struct Leader {
+    int32_t robot;
+    int64_t hold;
+    int32_t cell;
+  };
+  /// The convoy where the trip needs a leader's cell and every neighbour:
+  /// `leaders`, the one nearest the trip first, walk on to cells out of its
+  /// way and wait there, and come back behind it, nearest first. Kept if
+  /// the trip gains and the return times sum to no more than before.
+  bool try_retreat(int32_t robot, const TripRequest& req, PlannedTrip& trip,
+                   const std::vector<Leader>& leaders);
+  /// Where `robot` is at `time` on its current trip, or kNobody.
+  int32_t cell_at(int32_t robot, int64_t time) const;
+  /// Replaces `leader`'s events from `hold` on by `back`.
+  void revise_way_back(int32_t leader, int64_t hold, const PlannedTrip& back);
   void commit(int32_t robot, int32_t task, const PlannedTrip& trip);
   /// commit() without the reservation: the table already holds the trip.
   void record(int32_t robot, int32_t task, const PlannedTrip& trip);

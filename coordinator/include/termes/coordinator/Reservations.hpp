@@ -44,7 +44,7 @@ class Reservations {
   std::pair<int32_t, int32_t> heights_between(int32_t cell, int64_t from, int64_t to) const;
   /// Latest time at which a promised walk or action depends on `cell`'s height.
   int64_t last_use(int32_t cell) const {
-    return ghost_ == kNobody ? last_use_[cell] : latest_listed_use(cell);
+    return ghosts_ == 0 ? last_use_[cell] : latest_listed_use(cell);
   }
   /// From this time on, every promised trip is over: the grid is empty and
   /// the heights no longer change.
@@ -61,9 +61,10 @@ class Reservations {
   /// then counts only what is left.
   void release(int32_t robot, int64_t time);
   /// Answers every query as if release(robot, time) had been called, until
-  /// unghost(): a what-if without a copy of the table. One robot at a time.
-  void ghost(int32_t robot, int64_t time) { ghost_ = robot, ghost_from_ = time; }
-  void unghost() { ghost_ = kNobody; }
+  /// unghost(): a what-if without a copy of the table. Up to two robots at
+  /// once (a convoy's pair of leaders).
+  void ghost(int32_t robot, int64_t time);
+  void unghost() { ghosts_ = 0; }
   /// Drops what lies before `time`; queries about earlier times are then invalid.
   void forget_before(int64_t time);
 
@@ -76,13 +77,18 @@ class Reservations {
     int64_t tick;
     int32_t height_after;
   };
-  bool ghosted(const Stay& s) const { return s.robot == ghost_ && s.time >= ghost_from_; }
+  bool ghosted(const Stay& s) const {
+    for (int i = 0; i < ghosts_; ++i)
+      if (s.robot == ghost_[i] && s.time >= ghost_from_[i]) return true;
+    return false;
+  }
   /// The latest stay or block action still listed for `cell`, a ghost's
   /// stays left out.
   int64_t latest_listed_use(int32_t cell) const;
   Grid grid_;
-  int32_t ghost_ = kNobody;
-  int64_t ghost_from_ = 0;
+  int32_t ghost_[2] = {kNobody, kNobody};
+  int64_t ghost_from_[2] = {0, 0};
+  int ghosts_ = 0;
   std::vector<int32_t> base_;                 // heights before every change still listed
   std::vector<std::vector<Stay>> stays_;      // per cell, sorted by time
   std::vector<std::vector<Change>> changes_;  // per cell, sorted by tick
