@@ -1,10 +1,21 @@
 #include "termes/coordinator/Reservations.hpp"
 
+#include <atomic>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 
 namespace termes::coordinator {
+
+namespace {
+// Unique over every table, so that two copies that change differently never
+// share a version.
+uint64_t next_heights_version() {
+  static std::atomic<uint64_t> counter{0};
+  return ++counter;
+}
+}  // namespace
 
 Reservations::Reservations(Grid grid, const HeightMap& start)
     : grid_(grid),
@@ -12,7 +23,8 @@ Reservations::Reservations(Grid grid, const HeightMap& start)
       stays_(grid.cells()),
       changes_(grid.cells()),
       last_use_(grid.cells(), -1),
-      parked_(grid.cells(), kNobody) {}
+      parked_(grid.cells(), kNobody),
+      heights_version_(next_heights_version()) {}
 
 int32_t Reservations::height(int32_t cell, int64_t time) const {
   const auto& ch = changes_[cell];
@@ -133,6 +145,7 @@ void Reservations::reserve_action(int32_t cell, int64_t tick, int32_t delta) {
   const int32_t before = height(cell, tick + 1);
   changes_[cell].push_back(Change{tick, before + delta});
   last_use_[cell] = tick;
+  heights_version_ = next_heights_version();
 }
 
 void Reservations::release(int32_t robot, int64_t time) {
@@ -150,6 +163,7 @@ void Reservations::release(int32_t robot, int64_t time) {
 void Reservations::extend_quiet_from(int64_t time) { quiet_from_ = std::max(quiet_from_, time); }
 
 void Reservations::forget_before(int64_t time) {
+  heights_version_ = next_heights_version();
   for (int32_t c = 0; c < grid_.cells(); ++c) {
     auto& s = stays_[c];
     auto sit = std::lower_bound(s.begin(), s.end(), time,

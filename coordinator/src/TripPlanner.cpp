@@ -1,6 +1,7 @@
 #include "termes/coordinator/TripPlanner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <limits>
 #include <queue>
@@ -146,6 +147,7 @@ class RelaxedDistances {
   void compute(const Reservations& t, int64_t from, int32_t target, int32_t stand_height,
                int32_t after_height) {
     on_ = true;
+    key_ = Key{t.heights_version(), from, target, stand_height, after_height};
     const Grid& g = t.grid();
     const int32_t cells = g.cells();
     lo_.resize(static_cast<size_t>(cells));
@@ -199,8 +201,14 @@ class RelaxedDistances {
     }
     spread(g, before_, head);
   }
-  /// No bounds (both 0) until the next compute().
-  void disable() { on_ = false; }
+  /// What the bounds depend on: the heights, and the trip.
+  struct Key {
+    uint64_t heights = 0;
+    int64_t from = 0;
+    int32_t target = 0, stand_height = 0, after_height = 0;
+    bool operator==(const Key&) const = default;
+  };
+  bool holds(const Key& k) const { return on_ && key_ == k; }
   int32_t after(int32_t cell, int32_t h) const { return on_ ? at(after_, cell, h) : 0; }
   int32_t before(int32_t cell, int32_t h) const { return on_ ? at(before_, cell, h) : 0; }
 
@@ -230,14 +238,32 @@ class RelaxedDistances {
   }
 
   bool on_ = false;
+  Key key_;
   std::vector<int32_t> lo_, hi_, offset_, cell_of_, after_, before_;
   std::vector<size_t> queue_;
   std::vector<std::pair<int32_t, size_t>> sources_;
 };
 
-RelaxedDistances& relaxed_distances() {
-  static thread_local RelaxedDistances d;
-  return d;
+// A convoy's what-ifs search the same trip on the same heights again and
+// again (only who stands where differs), so the last few bounds are kept.
+const RelaxedDistances& relaxed_distances(const Reservations& t, int64_t from, int32_t target,
+                                          int32_t stand_height, int32_t after_height) {
+  constexpr size_t kKept = 4;
+  static thread_local std::array<RelaxedDistances, kKept> kept;
+  static thread_local std::array<uint64_t, kKept> used{};
+  static thread_local uint64_t clock = 0;
+  const RelaxedDistances::Key key{t.heights_version(), from, target, stand_height, after_height};
+  size_t slot = 0;
+  for (size_t i = 0; i < kKept; ++i) {
+    if (kept[i].holds(key)) {
+      used[i] = ++clock;
+      return kept[i];
+    }
+    if (used[i] < used[slot]) slot = i;
+  }
+  used[slot] = ++clock;
+  kept[slot].compute(t, from, target, stand_height, after_height);
+  return kept[slot];
 }
 
 struct Node {
@@ -286,11 +312,9 @@ class Search {
     out_after_ = climb + 1;
     // A block action from the reservoir side needs no walk at all, so the
     // whole-grid search for bounds would cost more than it could save.
-    if (outside_ok_)
-      relaxed_.disable();
-    else
-      relaxed_.compute(table, req.earliest, req.evacuate() ? kOff : req.cell, stand_height_,
-                       target_height + delta_);
+    if (!outside_ok_)
+      relaxed_ = &relaxed_distances(table, req.earliest, req.evacuate() ? kOff : req.cell,
+                                    stand_height_, target_height + delta_);
     // Entries in order of the least a trip through them can still need:
     // the reservoir's successors are generated lazily in that order (see
     // expand_entries), since most of a large workspace's boundary is never
@@ -370,7 +394,7 @@ class Search {
   int64_t heuristic_after(int32_t cell, int32_t h) const {
     if (cell == kOff) return 0;
     return std::max<int64_t>(std::max(boundary_distance(g_, cell), h - 1) + 1,
-                             relaxed_.after(cell, h));
+                             relaxed_ ? relaxed_->after(cell, h) : 0);
   }
   int64_t heuristic_before(int32_t cell, int32_t h) const {
     if (cell == kOff) return outside_ok_ ? 1 : min_in_ + 1 + out_after_;
@@ -379,7 +403,7 @@ class Search {
         std::abs(g_.row(cell) - g_.row(req_.cell)) + std::abs(g_.col(cell) - g_.col(req_.cell));
     int64_t rest = std::max<int64_t>({man - 1, std::abs(h - stand_height_), 0}) + 1 + out_after_;
     if (outside_ok_) rest = std::min(rest, out + 1);
-    return std::max<int64_t>(rest, relaxed_.before(cell, h));
+    return std::max<int64_t>(rest, relaxed_ ? relaxed_->before(cell, h) : 0);
   }
   int32_t height_of(const Node& n) const {
     return n.cell == kOff ? 0 : t_.height(n.cell, n.time) + own_delta(n.cell, n.acted);
@@ -541,7 +565,7 @@ class Search {
   size_t entry_next_ = 0;
   int32_t entry_parent_ = -1;
   IntervalCache& scratch_ = interval_cache();
-  RelaxedDistances& relaxed_ = relaxed_distances();
+  const RelaxedDistances* relaxed_ = nullptr;  // none for an action from the reservoir side
   SeenTable& seen_ = seen_table();
   using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;

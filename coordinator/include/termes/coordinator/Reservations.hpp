@@ -46,6 +46,10 @@ class Reservations {
   int64_t last_use(int32_t cell) const {
     return ghosts_ == 0 ? last_use_[cell] : latest_listed_use(cell);
   }
+  /// Changes whenever a promised block action changes the heights; a copy
+  /// keeps it until either changes them. What depends on the heights alone
+  /// can be cached under it.
+  uint64_t heights_version() const { return heights_version_; }
   /// From this time on, every promised trip is over: the grid is empty and
   /// the heights no longer change.
   int64_t quiet_from() const { return quiet_from_; }
@@ -95,6 +99,7 @@ class Reservations {
   std::vector<int64_t> last_use_;
   std::vector<int32_t> parked_;
   int64_t quiet_from_ = 0;
+  uint64_t heights_version_ = 0;
 };
 
 }  // namespace termes::coordinator
