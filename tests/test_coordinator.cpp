@@ -147,18 +147,26 @@ TEST(Coordinator, EveryDepartureTickOnATinyInstance) {
   }
 }
 
+// Row 1 of a 3 x `cols` grid, between walls `wall` high in rows 0 and 2,
+// with no blocks and no tree yet.
+Plan lane_between_walls(const std::string& name, int32_t cols, int32_t wall) {
+  Plan p;
+  p.tree = name;
+  p.workspace = Grid{3, cols};
+  HeightMap start = HeightMap::Zero(3, cols);
+  start.row(0).setConstant(wall);
+  start.row(2).setConstant(wall);
+  p.initial = start;
+  p.input = start;  // the input embedded at offset 0; the target is set by the caller
+  p.parent.assign(static_cast<size_t>(3 * cols), kReservoir);
+  return p;
+}
+
 // A corridor one cell wide between walls too high to climb: the two ends
 // are the only ways in, so robots working at both ends meet head-on.
 Plan corridor_plan() {
-  Plan p;
-  p.tree = "corridor";
-  p.workspace = Grid{3, 7};
-  HeightMap start = HeightMap::Zero(3, 7);
-  start.row(0).setConstant(3);
-  start.row(2).setConstant(3);
-  p.initial = start;
-  p.input = start;  // the input embedded at offset 0; target built below
-  p.parent.assign(21, kReservoir);
+  Plan p = lane_between_walls("corridor", 7, 3);
+  const HeightMap start = *p.initial;
   auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
   for (int c = 1; c <= 3; ++c) p.parent[cell(1, c)] = cell(1, c - 1);
   for (int c = 4; c <= 5; ++c) p.parent[cell(1, c)] = cell(1, c + 1);
@@ -629,16 +637,10 @@ TEST(Reservations, HeightsBetweenHoldWhateverPromisesAreKept) {
 // second's way on its cell and on every neighbour it could step to, so
 // only walking on, to (1,13), lets the second come up behind it.
 Plan dead_end_plan() {
-  Plan p;
-  p.tree = "dead end";
-  p.workspace = Grid{3, 16};
-  HeightMap start = HeightMap::Zero(3, 16);
-  start.row(0).setConstant(3);
-  start.row(2).setConstant(3);
+  Plan p = lane_between_walls("dead end", 16, 3);
+  HeightMap& start = *p.initial;
   start(1, 14) = start(1, 15) = 3;
   start(1, 12) = start(1, 13) = 1;
-  p.initial = start;
-  p.parent.assign(48, kReservoir);
   auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
   for (int c = 1; c <= 14; ++c) p.parent[cell(1, c)] = cell(1, c - 1);
   std::vector<int32_t> route;
@@ -646,10 +648,9 @@ Plan dead_end_plan() {
   p.add_routed(Op::Add, cell(1, 11), route);
   route.push_back(cell(1, 11));
   p.add_routed(Op::Add, cell(1, 12), route);
-  HeightMap target = start;
-  target(1, 11) = 1;
-  target(1, 12) = 2;
-  p.input = target;
+  p.input = start;
+  p.input(1, 11) = 1;
+  p.input(1, 12) = 2;
   return p;
 }
 
