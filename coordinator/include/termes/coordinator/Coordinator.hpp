@@ -84,7 +84,7 @@ struct CoordinatorStats {
 ///
 /// Why this cannot deadlock: a robot only leaves the reservoir with a whole
 /// trip, out and back, that conflicts with no promise made before it, and
-/// promises are never revised but for a convoy leader's way back (below).
+/// promises are never revised but for convoy leaders' ways back (below).
 /// Waiting happens in the reservoir, where
 /// nobody collides, or on cells the waiting robot has reserved. A head-on
 /// meeting on a one-lane ramp is never planned, because the later robot's
