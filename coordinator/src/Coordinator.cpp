@@ -306,7 +306,8 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
     }
     if (!back) {
       // Where no neighbour will do, the leader retreats (see try_retreat).
-      if (try_retreat(robot, req, trip, {Leader{leader, hold, cell}})) return true;
+      if (try_retreat(robot, req, trip, {Leader{leader, hold, cell}}, std::move(released)))
+        return true;
       continue;
     }
     reserve_trip(joint, leader, *back, hold, cell);
@@ -335,7 +336,16 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
     // the soonest; only a trip that waits well beyond that can gain.
     if (trip.action_tick - (robots_[pair[0].robot].act_tick + 2) < options_.convoy_min_gain)
       return false;
-    return try_retreat(robot, req, trip, pair);
+    // With both gone from their holds on, would the trip gain at all?
+    for (const Leader& l : pair) table_.ghost(l.robot, l.hold + 1);
+    const bool gains = plan_trip(table_, req, options_.convoy_max_expansions,
+                                 trip.end - options_.convoy_min_gain + 1)
+                           .has_value();
+    table_.unghost();
+    if (!gains) return false;
+    Reservations released = table_;
+    for (const Leader& l : pair) released.release(l.robot, l.hold + 1);
+    return try_retreat(robot, req, trip, pair, std::move(released));
   }
   return false;
 }
@@ -360,24 +370,11 @@ void Coordinator::revise_way_back(int32_t leader, int64_t hold, const PlannedTri
 }
 
 bool Coordinator::try_retreat(int32_t robot, const TripRequest& req, PlannedTrip& trip,
-                              const std::vector<Leader>& leaders) {
+                              const std::vector<Leader>& leaders, Reservations released) {
   const size_t n = leaders.size();
   const int64_t must_end_before = trip.end - options_.convoy_min_gain + 1;
-  // With them all gone from their holds on, would the trip gain at all? (A
-  // single leader's caller has asked already.)
-  if (n > 1) {
-    for (const Leader& l : leaders) table_.ghost(l.robot, l.hold + 1);
-    const bool gains =
-        plan_trip(table_, req, options_.convoy_max_expansions, must_end_before).has_value();
-    table_.unghost();
-    if (!gains) return false;
-  }
-  Reservations released = table_;
   int64_t budget = trip.end;  // the return times may sum to no more than now
-  for (const Leader& l : leaders) {
-    released.release(l.robot, l.hold + 1);
-    budget += robots_[l.robot].free_from;
-  }
+  for (const Leader& l : leaders) budget += robots_[l.robot].free_from;
   // Where each can wait: the one nearest the trip tries the nearest cells
   // first; the deeper ones the farthest, to leave room in between.
   std::vector<std::vector<std::vector<int32_t>>> rooms(n);

@@ -179,8 +179,9 @@ class Coordinator {
   /// `leaders`, the one nearest the trip first, walk on to cells out of its
   /// way and wait there, and come back behind it, nearest first. Kept if
   /// the trip gains and the return times sum to no more than before.
+  /// `released` is the table with every leader released from its hold on.
   bool try_retreat(int32_t robot, const TripRequest& req, PlannedTrip& trip,
-                   const std::vector<Leader>& leaders);
+                   const std::vector<Leader>& leaders, Reservations released);
   /// Where `robot` is at `time` on its current trip, or kNobody.
   int32_t cell_at(int32_t robot, int64_t time) const;
   /// Replaces `leader`'s events from `hold` on by `back`.
