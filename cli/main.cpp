@@ -407,14 +407,15 @@ int run_sim(SimArgs args, bool tree_given) {
       fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
                   "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
                   "critical_path={} "
-                  "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} order={} "
+                  "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} "
+                  "overtakes={} order={} "
                   "candidates={} "
                   "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
                   res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
                   res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), res.uncongested,
                   solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
                   res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
-                  res.stats.quiet_waits, res.stats.convoys, res.stats.retreats,
+                  res.stats.quiet_waits, res.stats.convoys, res.stats.retreats, res.stats.overtakes,
                   res.order == sim::TaskOrder::Layers ? "layers" : "urgency", res.candidates,
                   res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
       args.json);
@@ -568,6 +569,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   simc->add_flag("!--no-convoy-pairs", sim_args.options.coordinator.convoy_pairs,
                  "Never let two leaders retreat together for the robot behind them");
+  simc->add_flag("!--no-overtakes", sim_args.options.coordinator.overtakes,
+                 "Never plan a trip ahead of a robot still in the reservoir, with that robot's "
+                 "trip planned again behind it");
   simc->add_option("--order", sim_args.order,
                    "Ready tasks by critical-path urgency, by layers (adds lowest first, removes "
                    "highest first), or faster: simulate both, each with 4 candidate tasks per "

@@ -348,6 +348,77 @@ TEST(TripPlanner, SafeIntervalTripsAreLegalAndReturnAsEarlyAsPossible) {
   EXPECT_GT(waited, 50);  // the trips really had to wait for each other
 }
 
+TEST(TripPlanner, APromisedActionIsPlannedAgainAtItsOwnTick) {
+  // A robot's trip, promised before others were planned around it, is
+  // planned again (TripRequest::act_at, as an overtaken robot's is): its
+  // old trip still fits, so a new one always exists, acts at the promised
+  // tick, is back no later, and leaves the heights as they were.
+  int64_t replanned = 0, changed = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    const HeightMap start = random_structure(5, 5, 3, 0.3, seed);
+    const Grid g{5, 5};
+    coordinator::Reservations table(g, start);
+    SplitMix64 rng(seed);
+    std::vector<std::pair<coordinator::TripRequest, coordinator::PlannedTrip>> trips;
+    for (int32_t robot = 0; robot < 8; ++robot) {
+      const coordinator::TripRequest q = random_request(table, rng, robot);
+      const auto trip = coordinator::plan_trip(table, q, int64_t{1} << 30);
+      if (!trip) continue;
+      coordinator::reserve_trip(table, robot, *trip, q.earliest);
+      trips.emplace_back(q, *trip);
+    }
+    for (const auto& [q, old] : trips) {
+      const int64_t horizon = table.quiet_from() + 2;
+      std::vector<int32_t> before;
+      for (int32_t c = 0; c < g.cells(); ++c)
+        for (int64_t t = 0; t <= horizon; ++t) before.push_back(table.height(c, t));
+      coordinator::Reservations again = table;
+      again.release(q.robot, q.earliest);
+      coordinator::TripRequest p = q;
+      p.act_at = old.action_tick;
+      ASSERT_TRUE(coordinator::trip_fits(again, p, old.events)) << "seed " << seed;
+      const auto trip = coordinator::plan_trip(again, p, int64_t{1} << 30);
+      ASSERT_TRUE(trip) << "seed " << seed << " robot " << q.robot;
+      EXPECT_EQ(trip->action_tick, old.action_tick);
+      EXPECT_LE(trip->end, old.end);
+      EXPECT_TRUE(coordinator::trip_fits(again, p, trip->events));
+      // Acting at any other tick is not the promised action.
+      auto early = trip->events;
+      for (auto& e : early)
+        if (e.action == RobotAction::Place || e.action == RobotAction::Remove) e.tick -= 1;
+      EXPECT_FALSE(coordinator::trip_fits(again, p, early));
+      coordinator::reserve_trip(again, q.robot, *trip, q.earliest, coordinator::kNobody, true);
+      std::vector<int32_t> after;
+      for (int32_t c = 0; c < g.cells(); ++c)
+        for (int64_t t = 0; t <= horizon; ++t) after.push_back(again.height(c, t));
+      EXPECT_EQ(before, after) << "seed " << seed;
+      ++replanned;
+      changed += !std::equal(trip->events.begin(), trip->events.end(), old.events.begin(),
+                             old.events.end(), [](const auto& x, const auto& y) {
+                               return x.tick == y.tick && x.action == y.action && x.cell == y.cell;
+                             });
+    }
+  }
+  EXPECT_GT(replanned, 200);
+  EXPECT_GT(changed, 0);  // some trips really were planned differently
+}
+
+TEST(Reservations, OnlyABlockActionNothingReliesOnIsWithdrawn) {
+  const Grid g{3, 3};
+  coordinator::Reservations table(g, HeightMap::Zero(3, 3));
+  const int32_t c = g.index(1, 1);
+  table.reserve_action(c, 5, +1);
+  EXPECT_EQ(table.height(c, 6), 1);
+  table.withdraw_last_action(c, 5);
+  EXPECT_EQ(table.height(c, 6), 0);
+  EXPECT_EQ(table.last_use(c), -1);
+  table.reserve_action(c, 7, +1);   // the cell is free for it again
+  table.reserve_position(0, c, 9);  // a robot stands on the block
+  EXPECT_THROW(table.withdraw_last_action(c, 7), std::logic_error);
+  EXPECT_THROW(table.withdraw_last_action(c, 6), std::logic_error);
+  EXPECT_EQ(table.height(c, 8), 1);
+}
+
 TEST(Coordinator, ARobotResumedOnATowerWithNoWayDownIsAClearErrorBeforeAnythingMoves) {
   // A world can hold a robot where no walk leads off the grid: others took
   // the blocks it climbed. Evacuation only walks, so it used to throw
@@ -658,6 +729,7 @@ TEST(Coordinator, ALeaderWalksOnUpADeadEndSoTheRobotBehindCanWork) {
   const Plan plan = dead_end_plan();
   ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
   sim::SimOptions with{.robots = 2};
+  with.coordinator.overtakes = false;  // the other way through (below)
   sim::SimOptions without = with;
   without.coordinator.convoy_retreat_steps = 1;
   const auto a = run_checked(plan, with, "dead end, retreats");
@@ -692,6 +764,31 @@ TEST(Coordinator, TwoLeadersRetreatTogetherUpTheEiffelTowersSpiral) {
   EXPECT_GT(a.stats.pair_retreats, 0);
   EXPECT_EQ(b.stats.pair_retreats, 0);
   EXPECT_LT(a.schedule.makespan, b.schedule.makespan);
+}
+
+TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
+  // The second robot goes first, waits on (1,12) further up the lane, and
+  // steps back onto the first one's block once it is placed: the first,
+  // planned again behind it, places at the same tick and leaves first.
+  const Plan plan = dead_end_plan();
+  sim::SimOptions with{.robots = 2};
+  with.coordinator.convoy_leaders = 0;  // no convoys: overtakes alone
+  sim::SimOptions without = with;
+  without.coordinator.overtakes = false;
+  const auto a = run_checked(plan, with, "dead end, overtakes");
+  const auto b = run_checked(plan, without, "dead end, no overtakes");
+  EXPECT_EQ(a.stats.overtakes, 1);
+  EXPECT_EQ(b.stats.overtakes, 0);
+  EXPECT_GE(b.schedule.makespan, 46);
+  EXPECT_LE(a.schedule.makespan, 30);
+  // The second robot waits beyond the first one's block: a restart at any
+  // tick, which drops that block if it is not placed yet, still leaves
+  // everybody a way out.
+  for (int64_t t = 1; t < a.schedule.makespan; ++t) {
+    sim::SimOptions opts = with;
+    opts.changes = {{t, Kind::Restart}};
+    run_checked(plan, opts, "dead end, overtaken, restart at " + std::to_string(t));
+  }
 }
 
 }  // namespace

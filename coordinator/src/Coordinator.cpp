@@ -16,6 +16,9 @@ namespace {
 constexpr int64_t kForgetEvery = 64;
 // Cells a convoy's leader may retreat to, at most, per try.
 constexpr size_t kRetreats = 8;
+// How far from a trip's target the blocks of the robots it may overtake
+// lie: a chain's two blocks before its own are at most two cells away.
+constexpr int32_t kOvertakeReach = 2;
 }  // namespace
 
 Coordinator::Coordinator(const Plan& plan, const planner::TaskGraph& graph,
@@ -350,6 +353,127 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
   return false;
 }
 
+bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
+  // Only a trip that waits for others can gain.
+  if (trip.end - now_ - static_cast<int64_t>(trip.events.size()) < options_.convoy_min_wait)
+    return false;
+  const Grid& g = table_.grid();
+  const int32_t target = graph_.trips[graph_.tasks[task].first_trip + tasks_[task].next_trip].cell;
+  std::vector<char>& on_trip = scratch_cells_;
+  on_trip.assign(static_cast<size_t>(g.cells()), 0);
+  for (const ScheduleEvent& e : trip.events)
+    if (e.action == RobotAction::Enter || e.action == RobotAction::Move) on_trip[e.cell] = 1;
+  // The others: robots still in the reservoir whose trips cross this one
+  // and act near its target (a chain's last blocks before this one's), the
+  // latest to act first.
+  struct Other {
+    int32_t robot;
+    Op op;
+    int32_t cell;   // of its block action
+    int32_t stand;  // where it acts from, or kNobody from the reservoir side
+  };
+  std::vector<Other> others;
+  for (int32_t k = 0; k < robots_ever(); ++k) {
+    const Robot& r = robots_[k];
+    if (k == robot || !r.active || r.parked_on != kNobody || r.act_tick < now_ ||
+        r.events.empty() || r.events.front().action != RobotAction::Enter ||
+        r.events.front().tick < now_)
+      continue;
+    const auto act = std::find_if(r.events.begin(), r.events.end(), [](const ScheduleEvent& e) {
+      return e.action == RobotAction::Place || e.action == RobotAction::Remove;
+    });
+    if (std::abs(g.row(act->cell) - g.row(target)) + std::abs(g.col(act->cell) - g.col(target)) >
+            kOvertakeReach ||
+        std::none_of(r.events.begin(), r.events.end(), [&](const ScheduleEvent& e) {
+          return e.action == RobotAction::Move && on_trip[e.cell];
+        }))
+      continue;
+    others.push_back(Other{k, act->action == RobotAction::Place ? Op::Add : Op::Remove, act->cell,
+                           cell_at(k, r.act_tick + 1)});
+  }
+  std::sort(others.begin(), others.end(), [&](const Other& a, const Other& b) {
+    return robots_[a.robot].act_tick > robots_[b.robot].act_tick;
+  });
+  const TripRequest req = request(robot, task);
+  const int64_t must_end_before = trip.end - options_.convoy_min_gain + 1;
+  const size_t most = std::min(others.size(), static_cast<size_t>(options_.overtake_group));
+  for (size_t n = 1; n <= most && overtake_tries_left_ > 0; ++n) {
+    --overtake_tries_left_;
+    // With their walks gone and their blocks kept, would the trip gain?
+    // Blocks that come later cannot make it sooner either.
+    for (size_t i = 0; i < n; ++i) table_.ghost(others[i].robot, now_);
+    const bool gains =
+        plan_trip(table_, req, options_.convoy_max_expansions, must_end_before).has_value();
+    table_.unghost();
+    if (!gains) continue;
+    Reservations joint = table_;
+    for (size_t i = 0; i < n; ++i) joint.release(others[i].robot, now_);
+    // The nearest one's block may come a little later, for the trip to get
+    // ahead of it, if nothing planned uses its cell after it.
+    const Other& near = others[0];
+    const int64_t near_tick = robots_[near.robot].act_tick;
+    const bool movable = joint.last_use(near.cell) == near_tick;
+    for (int64_t d = 0; d <= (movable ? options_.overtake_delay : 0); d += 2) {
+      auto tick_of = [&](size_t i) { return robots_[others[i].robot].act_tick + (i == 0 ? d : 0); };
+      if (d > 0) {  // the table holds the block 2 ticks sooner
+        joint.withdraw_last_action(near.cell, near_tick + d - 2);
+        joint.reserve_action(near.cell, near_tick + d, near.op == Op::Add ? 1 : -1);
+      }
+      // The trip leaves each the cell it acts from, then.
+      bool room = true;
+      for (size_t i = 0; i < n && room; ++i) {
+        const Other& o = others[i];
+        if (o.stand == kNobody) continue;
+        for (int64_t t = tick_of(i); t <= tick_of(i) + 1 && room; ++t) {
+          const int32_t there = joint.occupant(o.stand, t);
+          room = there == kNobody || there == o.robot;
+          if (room && there == kNobody) joint.reserve_position(o.robot, o.stand, t);
+        }
+      }
+      std::optional<PlannedTrip> mine;
+      if (room) mine = plan_trip(joint, req, options_.convoy_max_expansions, must_end_before);
+      for (size_t i = 0; i < n; ++i) joint.release(others[i].robot, now_);
+      if (!mine) continue;
+      reserve_trip(joint, robot, *mine, now_);
+      // Then each of them again, the deepest first, with what is left of
+      // the gain: together they are back no later than before, in sum.
+      int64_t slack = trip.end - mine->end;
+      std::vector<PlannedTrip> again;
+      for (size_t i = 0; i < n; ++i) {
+        const Robot& r = robots_[others[i].robot];
+        TripRequest q{others[i].robot, others[i].op, others[i].cell, now_};
+        q.act_at = tick_of(i);
+        auto t = plan_trip(joint, q, options_.convoy_max_expansions, r.free_from + slack + 1);
+        if (!t) break;
+        slack -= t->end - r.free_from;
+        reserve_trip(joint, others[i].robot, *t, now_, kNobody, true);
+        again.push_back(std::move(*t));
+      }
+      if (again.size() == n) {
+        table_ = std::move(joint);
+        for (size_t i = 0; i < n; ++i) {
+          Robot& o = robots_[others[i].robot];
+          o.events.assign(again[i].events.begin(), again[i].events.end());
+          o.events_all = again[i].events;
+          o.free_from = again[i].end;
+          o.act_tick = tick_of(i);
+          action_tick_[o.trip] = o.act_tick;
+          stats_.expansions += again[i].expansions;
+        }
+        stats_.overtakes++;
+        stats_.expansions += mine->expansions;
+        trip = std::move(*mine);
+        return true;
+      }
+      // Undo this try: the others' walks and the trip, then its block.
+      for (size_t i = 0; i < n; ++i) joint.release(others[i].robot, now_);
+      joint.release(robot, now_);
+      joint.withdraw_last_action(req.cell, mine->action_tick);
+    }
+  }
+  return false;
+}
+
 int32_t Coordinator::cell_at(int32_t robot, int64_t time) const {
   int32_t cell = kNobody;  // trips with an action start in the reservoir
   for (const ScheduleEvent& e : robots_[robot].events_all) {
@@ -457,6 +581,7 @@ void Coordinator::record(int32_t robot, int32_t task, const PlannedTrip& planned
   r.events.assign(planned.events.begin(), planned.events.end());
   r.events_all = planned.events;
   r.act_tick = planned.action_tick;
+  r.trip = graph_.tasks[task].first_trip + tasks_[task].next_trip;
   r.free_from = planned.end;
   ++trips_planned_;
   TaskState& ts = tasks_[task];
@@ -505,6 +630,12 @@ void Coordinator::assign(int32_t robot) {
   const int32_t task = candidates[best];
   for (size_t i = 0; i < candidates.size(); ++i)
     if (i != best) push_ready(candidates[i]);
+  if (options_.overtakes && overtake_tries_left_ > 0 &&
+      static_cast<int32_t>(ready_.size()) <= options_.overtake_ready &&
+      try_overtake(robot, task, best_trip)) {
+    record(robot, task, best_trip);  // try_overtake has reserved it
+    return;
+  }
   if (convoy_tries_left_ > 0 && try_convoy(robot, task, best_trip)) {
     record(robot, task, best_trip);  // try_convoy has reserved it
     return;
@@ -514,6 +645,7 @@ void Coordinator::assign(int32_t robot) {
 
 std::vector<ScheduleEvent> Coordinator::step() {
   convoy_tries_left_ = options_.convoy_leaders;
+  overtake_tries_left_ = options_.overtake_tries;
   evacuate_parked();
   // No new work while someone is still stuck on the grid: the fallback of
   // every trip, the quiet grid, needs everyone else off it.

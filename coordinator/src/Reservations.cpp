@@ -121,7 +121,7 @@ void Reservations::free_times(int32_t cell, int64_t from, int32_t robot,
 }
 
 void Reservations::ghost(int32_t robot, int64_t time) {
-  if (ghosts_ == 2) throw std::logic_error("reservation: more than two robots ghosted");
+  if (ghosts_ == kMaxGhosts) throw std::logic_error("reservation: more than four robots ghosted");
   ghost_[ghosts_] = robot;
   ghost_from_[ghosts_] = time;
   ++ghosts_;
@@ -145,6 +145,15 @@ void Reservations::reserve_action(int32_t cell, int64_t tick, int32_t delta) {
   const int32_t before = height(cell, tick + 1);
   changes_[cell].push_back(Change{tick, before + delta});
   last_use_[cell] = tick;
+  heights_version_ = next_heights_version();
+}
+
+void Reservations::withdraw_last_action(int32_t cell, int64_t tick) {
+  if (ghosts_ != 0) throw std::logic_error("reservation: a withdrawal while a robot is ghosted");
+  if (changes_[cell].empty() || changes_[cell].back().tick != tick || last_use_[cell] != tick)
+    throw std::logic_error("reservation: withdrawing a block action something relies on");
+  changes_[cell].pop_back();
+  last_use_[cell] = latest_listed_use(cell);
   heights_version_ = next_heights_version();
 }
 

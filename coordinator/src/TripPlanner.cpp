@@ -292,18 +292,21 @@ class Search {
         req_(req),
         delta_(req.evacuate()      ? 0
                : req.op == Op::Add ? 1
-                                   : -1) {
+                                   : -1),
+        promised_(req.act_at >= 0) {
     int32_t nb[4];
     const int k = g_.neighbours(req.cell, nb);
     best_nb_ = g_.rows + g_.cols;
     for (int i = 0; i < k; ++i) best_nb_ = std::min(best_nb_, boundary_distance(g_, nb[i]));
-    action_from_ = table.last_use(req.cell) + 1;
-    // Nobody else touches the target from action_from_ on, so the height the
+    // Nobody else touches the target from action_from_ on (or, with the
+    // action promised, everyone planned around it then), so the height the
     // robot must stand at is known now: level with it to add, one below to
     // remove.
+    action_from_ = promised_ ? req.act_at : table.last_use(req.cell) + 1;
     const int32_t target_height = table.height(req.cell, action_from_);
     stand_height_ = req.evacuate() ? 0 : req.op == Op::Add ? target_height : target_height - 1;
     target_free_ = table.occupant(req.cell, action_from_) == kNobody &&
+                   table.occupant(req.cell, action_from_ + 1) == kNobody &&
                    (req.op == Op::Add || target_height >= 1);
     outside_ok_ = g_.is_boundary(req.cell) && stand_height_ == 0;
     // Climbing to the standing height takes a move per block past the first.
@@ -367,8 +370,10 @@ class Search {
  private:
   static constexpr int64_t kForever = std::numeric_limits<int64_t>::max() / 4;
 
+  // What the robot's own action adds to the table's heights: nothing if
+  // the table counts it already.
   int32_t own_delta(int32_t cell, bool acted) const {
-    return acted && cell == req_.cell ? delta_ : 0;
+    return acted && !promised_ && cell == req_.cell ? delta_ : 0;
   }
   // The safe intervals of `cell` from t0_ on, computed once per search.
   const std::vector<Interval>& intervals(int32_t cell) {
@@ -443,6 +448,7 @@ class Search {
   // height from action_from_ on, and nobody else is promised it.
   int64_t act_tick(int32_t stand_height, int64_t tick) const {
     if (!target_free_ || stand_height != stand_height_) return kForever;
+    if (promised_) return tick <= action_from_ ? action_from_ : kForever;
     return std::max(tick, action_from_);
   }
   // Into every safe interval of `to` that the robot, at `to` from tick
@@ -550,6 +556,7 @@ class Search {
   const Grid& g_;
   TripRequest req_;
   int32_t delta_;
+  bool promised_;  // the action is in the table already, at req_.act_at
   bool outside_ok_ = false;
   bool target_free_ = true;
   int32_t best_nb_ = 0;
@@ -604,7 +611,8 @@ void defer_waits(const Reservations& table, const TripRequest& req, PlannedTrip&
 bool trip_fits(const Reservations& table, const TripRequest& req,
                const std::vector<ScheduleEvent>& events) {
   const Grid& g = table.grid();
-  const int32_t delta = req.evacuate() ? 0 : req.op == Op::Add ? 1 : -1;
+  const bool promised = req.act_at >= 0;  // the table counts the action already
+  const int32_t delta = req.evacuate() || promised ? 0 : req.op == Op::Add ? 1 : -1;
   bool acted = req.evacuate();
   int32_t pos = req.evacuate() ? req.start_cell : kOff;
   int64_t time = req.earliest;  // the robot is at pos from `time` on
@@ -636,7 +644,8 @@ bool trip_fits(const Reservations& table, const TripRequest& req,
       }
       case RobotAction::Place:
       case RobotAction::Remove: {
-        if (acted || e.cell != req.cell || e.tick <= table.last_use(req.cell)) return false;
+        if (acted || e.cell != req.cell) return false;
+        if (promised ? e.tick != req.act_at : e.tick <= table.last_use(req.cell)) return false;
         if (pos == kOff ? !g.is_boundary(req.cell) : !g.adjacent(pos, req.cell)) return false;
         const int32_t target = table.height(req.cell, e.tick);
         const bool add = e.action == RobotAction::Place;
@@ -676,7 +685,7 @@ std::optional<PlannedTrip> plan_trip(const Reservations& table, const TripReques
 }
 
 void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time,
-                  int32_t start_cell) {
+                  int32_t start_cell, bool action_promised) {
   int32_t cell = start_cell;
   int64_t time = start_time;
   auto hold_until = [&](int64_t until) {  // the robot stays on `cell` for times [time, until]
@@ -690,8 +699,12 @@ void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, i
       case RobotAction::Enter:
       case RobotAction::Move: cell = e.cell; break;
       case RobotAction::Exit: cell = kOff; break;
-      case RobotAction::Place: table.reserve_action(e.cell, e.tick, +1); break;
-      case RobotAction::Remove: table.reserve_action(e.cell, e.tick, -1); break;
+      case RobotAction::Place:
+        if (!action_promised) table.reserve_action(e.cell, e.tick, +1);
+        break;
+      case RobotAction::Remove:
+        if (!action_promised) table.reserve_action(e.cell, e.tick, -1);
+        break;
     }
   }
   hold_until(trip.end - 1);

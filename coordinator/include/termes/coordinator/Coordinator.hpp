@@ -44,6 +44,23 @@ struct CoordinatorOptions {
   bool convoy_pairs = true;
   /// Search effort for each what-if trip of a convoy.
   int64_t convoy_max_expansions = 2000;
+  /// A trip that waits for a robot not yet out of the reservoir may go
+  /// first: that robot's trip is planned again around it (see Coordinator).
+  bool overtakes = true;
+  /// Most ticks an overtaken robot's block may come later than promised,
+  /// in steps of two (a block stood on comes two ticks after the one below
+  /// it at the soonest).
+  int32_t overtake_delay = 4;
+  /// Tries the trips of one tick may make, in all, to overtake; each group
+  /// size (below) of each trip is a try. It bounds the cost of a tick.
+  int32_t overtake_tries = 1;
+  /// Most robots one trip may overtake at once: the robots for the chain's
+  /// last blocks before its own.
+  int32_t overtake_group = 2;
+  /// Overtakes are tried only while at most this many other tasks are
+  /// ready: with more, free robots have other work, and a chain is not
+  /// what holds the team back.
+  int32_t overtake_ready = 2;
 };
 
 /// Counters the coordinator keeps while it runs.
@@ -56,6 +73,7 @@ struct CoordinatorStats {
   int64_t convoys = 0;        ///< trips for which a robot out on the grid waited (convoys)
   int64_t retreats = 0;       ///< leaders that walked on to wait out of a convoy's way
   int64_t pair_retreats = 0;  ///< convoys in which two leaders retreated together
+  int64_t overtakes = 0;      ///< trips planned again, still in the reservoir, behind a later one
 
   CoordinatorStats& operator+=(const CoordinatorStats& o) {
     trips += o.trips;
@@ -67,6 +85,7 @@ struct CoordinatorStats {
     convoys += o.convoys;
     retreats += o.retreats;
     pair_retreats += o.pair_retreats;
+    overtakes += o.overtakes;
     return *this;
   }
   int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
@@ -84,7 +103,8 @@ struct CoordinatorStats {
 ///
 /// Why this cannot deadlock: a robot only leaves the reservoir with a whole
 /// trip, out and back, that conflicts with no promise made before it, and
-/// promises are never revised but for convoy leaders' ways back (below).
+/// promises are never revised but for convoy leaders' ways back and the
+/// trips of robots still in the reservoir (overtakes, both below).
 /// Waiting happens in the reservoir, where
 /// nobody collides, or on cells the waiting robot has reserved. A head-on
 /// meeting on a one-lane ramp is never planned, because the later robot's
@@ -114,6 +134,20 @@ struct CoordinatorStats {
 /// leader a way off). Only the leader's
 /// own future positions change, and they are planned around every other
 /// promise, so all stay pairwise free of conflicts.
+///
+/// Overtakes: up a one-lane ramp whose blocks each stand on the one before,
+/// the robot for the next block must get ahead of the robot for this one,
+/// wait higher up, and step back onto the block once it is placed; the
+/// other can only get out of the lane after it, below. So a new trip that
+/// waits for robots whose trips have not yet left the reservoir (the ones
+/// for the chain's last blocks before its own) may be planned as if their
+/// walks were not there, but for their blocks, and their whole trips are
+/// then planned again around it. Each block keeps its tick, on which
+/// everything planned since relies, but the nearest one's, which may come
+/// up to overtake_delay ticks later if nothing planned uses its cell after
+/// it. It is kept if all are back, in sum, no later than before. A trip
+/// planned again is a whole trip out of the reservoir and back, around
+/// every promise, like any other.
 class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
@@ -155,6 +189,7 @@ class Coordinator {
     std::deque<ScheduleEvent> events;  ///< of its current trip, still to come
     std::vector<ScheduleEvent> events_all;  ///< of its current trip, from its start
     int64_t act_tick = -1;                  ///< of the current trip; -1: none
+    int64_t trip = -1;                      ///< the task graph's trip it is on
   };
   struct TaskState {
     int32_t next_trip = 0;  ///< trips of the task already planned
@@ -168,6 +203,11 @@ class Coordinator {
   /// comment). On success `trip` is the new trip, already in the table
   /// with the leader's new way back, and it returns true.
   bool try_convoy(int32_t robot, int32_t task, PlannedTrip& trip);
+  /// Tries `robot`'s trip for `task` ahead of a robot still in the
+  /// reservoir whose trip is in its way (see the class comment). On success
+  /// `trip` is the new trip, already in the table with the other's trip
+  /// planned again, and it returns true.
+  bool try_overtake(int32_t robot, int32_t task, PlannedTrip& trip);
   /// A robot out on the grid whose way back a convoy revises: it is on
   /// `cell` at time `hold`, and its events from then on are its way back.
   struct Leader {
@@ -204,6 +244,7 @@ class Coordinator {
   CoordinatorStats stats_;
   std::vector<char> scratch_cells_;  // try_convoy's cells of a trip
   int32_t convoy_tries_left_ = 0;    // in this tick
+  int32_t overtake_tries_left_ = 0;  // in this tick
 };
 
 }  // namespace termes::coordinator

@@ -60,13 +60,16 @@ class Reservations {
   void unpark(int32_t cell) { parked_[cell] = kNobody; }
   /// Promises a block action on `cell` at tick `tick`; requires tick > last_use(cell).
   void reserve_action(int32_t cell, int64_t tick, int32_t delta);
+  /// Takes back the block action promised on `cell` at `tick`, which must
+  /// be the cell's last use: nothing planned relies on it.
+  void withdraw_last_action(int32_t cell, int64_t tick);
   void extend_quiet_from(int64_t time);
   /// Drops `robot`'s positions from `time` on, to plan them again; last_use
   /// then counts only what is left.
   void release(int32_t robot, int64_t time);
   /// Answers every query as if release(robot, time) had been called, until
-  /// unghost(): a what-if without a copy of the table. Up to two robots at
-  /// once (a convoy's pair of leaders).
+  /// unghost(): a what-if without a copy of the table. Up to four robots at
+  /// once (a convoy's pair of leaders, the robots a trip overtakes).
   void ghost(int32_t robot, int64_t time);
   void unghost() { ghosts_ = 0; }
   /// Drops what lies before `time`; queries about earlier times are then invalid.
@@ -90,8 +93,9 @@ class Reservations {
   /// stays left out.
   int64_t latest_listed_use(int32_t cell) const;
   Grid grid_;
-  int32_t ghost_[2] = {kNobody, kNobody};
-  int64_t ghost_from_[2] = {0, 0};
+  static constexpr int kMaxGhosts = 4;
+  int32_t ghost_[kMaxGhosts] = {kNobody, kNobody, kNobody, kNobody};
+  int64_t ghost_from_[kMaxGhosts] = {0, 0, 0, 0};
   int ghosts_ = 0;
   std::vector<int32_t> base_;                 // heights before every change still listed
   std::vector<std::vector<Stay>> stays_;      // per cell, sorted by time

@@ -20,6 +20,11 @@ struct TripRequest {
   /// found on the grid (after a restart or a failure) is evacuated: its trip
   /// only goes back to the reservoir, and `op` and `cell` are ignored.
   int32_t start_cell = kNobody;
+  /// If >= 0, the block action is promised in the table already, at this
+  /// tick: the trip acts then and only then, and the heights it plans on
+  /// already count it. A trip planned again around a newer one keeps the
+  /// tick that everything planned since relies on.
+  int64_t act_at = -1;
   bool evacuate() const { return start_cell != kNobody; }
 };
 
@@ -57,8 +62,8 @@ bool trip_fits(const Reservations& table, const TripRequest& request,
                const std::vector<ScheduleEvent>& events);
 
 /// Writes the trip into the table: the robot's cells at every time, and its
-/// block action.
+/// block action unless that is promised already (TripRequest::act_at).
 void reserve_trip(Reservations& table, int32_t robot, const PlannedTrip& trip, int64_t start_time,
-                  int32_t start_cell = kNobody);
+                  int32_t start_cell = kNobody, bool action_promised = false);
 
 }  // namespace termes::coordinator
