@@ -572,6 +572,11 @@ int main(int argc, char** argv) {
   simc->add_flag("!--no-overtakes", sim_args.options.coordinator.overtakes,
                  "Never plan a trip ahead of a robot still in the reservoir, with that robot's "
                  "trip planned again behind it");
+  simc->add_option("--overtake-group", sim_args.options.coordinator.overtake_group,
+                   "Most robots still in the reservoir that one trip may overtake at once (the "
+                   "robots for a chain's last blocks before its own)")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
   simc->add_option("--order", sim_args.order,
                    "Ready tasks by critical-path urgency, by layers (adds lowest first, removes "
                    "highest first), or faster: simulate both, each with 4 candidate tasks per "

@@ -791,5 +791,27 @@ TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
   }
 }
 
+TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
+  // Up the spire, a trip may get ahead of the robots for the two blocks
+  // before its own together; every schedule stays legal, and the build is
+  // shorter than one robot at a time, and than with no overtakes.
+  const Plan plan =
+      planner::make_plan(read_structure(std::string(TERMES_DATA_DIR) + "/eiffel.txt"));
+  sim::SimOptions pairs{.robots = 8};
+  pairs.coordinator.overtake_group = 2;
+  sim::SimOptions singles = pairs;
+  singles.coordinator.overtake_group = 1;
+  sim::SimOptions none = pairs;
+  none.coordinator.overtakes = false;
+  const auto a = run_checked(plan, pairs, "eiffel, overtaking pairs");
+  const auto b = run_checked(plan, singles, "eiffel, overtaking singles");
+  const auto c = run_checked(plan, none, "eiffel, no overtakes");
+  EXPECT_GT(a.stats.overtakes, b.stats.overtakes);
+  EXPECT_GT(b.stats.overtakes, 0);
+  EXPECT_EQ(c.stats.overtakes, 0);
+  EXPECT_LT(a.schedule.makespan, b.schedule.makespan);
+  EXPECT_LT(b.schedule.makespan, c.schedule.makespan);
+}
+
 }  // namespace
 }  // namespace termes

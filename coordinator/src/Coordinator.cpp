@@ -397,6 +397,18 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
   const TripRequest req = request(robot, task);
   const int64_t must_end_before = trip.end - options_.convoy_min_gain + 1;
   const size_t most = std::min(others.size(), static_cast<size_t>(options_.overtake_group));
+  // Holds others[i]'s cell to act from, at its tick and the tick after,
+  // for it in `table`, if nobody else is promised it then.
+  auto hold_stand = [&](Reservations& table, size_t i, int64_t tick) {
+    const Other& o = others[i];
+    if (o.stand == kNobody) return true;
+    for (int64_t t = tick; t <= tick + 1; ++t) {
+      const int32_t there = table.occupant(o.stand, t);
+      if (there != kNobody && there != o.robot) return false;
+      if (there == kNobody) table.reserve_position(o.robot, o.stand, t);
+    }
+    return true;
+  };
   for (size_t n = 1; n <= most && overtake_tries_left_ > 0; ++n) {
     --overtake_tries_left_;
     // With their walks gone and their blocks kept, would the trip gain?
@@ -408,41 +420,37 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
     if (!gains) continue;
     Reservations joint = table_;
     for (size_t i = 0; i < n; ++i) joint.release(others[i].robot, now_);
-    // The nearest one's block may come a little later, for the trip to get
-    // ahead of it, if nothing planned uses its cell after it.
-    const Other& near = others[0];
-    const int64_t near_tick = robots_[near.robot].act_tick;
-    const bool movable = joint.last_use(near.cell) == near_tick;
+    // Their blocks may all come a little later, for the trip to get ahead
+    // of them, if nothing planned uses their cells after them.
+    bool movable = true;
+    for (size_t i = 0; i < n; ++i)
+      movable = movable && joint.last_use(others[i].cell) == robots_[others[i].robot].act_tick;
     for (int64_t d = 0; d <= (movable ? options_.overtake_delay : 0); d += 2) {
-      auto tick_of = [&](size_t i) { return robots_[others[i].robot].act_tick + (i == 0 ? d : 0); };
-      if (d > 0) {  // the table holds the block 2 ticks sooner
-        joint.withdraw_last_action(near.cell, near_tick + d - 2);
-        joint.reserve_action(near.cell, near_tick + d, near.op == Op::Add ? 1 : -1);
-      }
+      auto tick_of = [&](size_t i) { return robots_[others[i].robot].act_tick + d; };
+      if (d > 0)  // the table holds the blocks 2 ticks sooner
+        for (size_t i = n; i-- > 0;) {
+          joint.withdraw_last_action(others[i].cell, tick_of(i) - 2);
+          joint.reserve_action(others[i].cell, tick_of(i), others[i].op == Op::Add ? 1 : -1);
+        }
       // The trip leaves each the cell it acts from, then.
       bool room = true;
-      for (size_t i = 0; i < n && room; ++i) {
-        const Other& o = others[i];
-        if (o.stand == kNobody) continue;
-        for (int64_t t = tick_of(i); t <= tick_of(i) + 1 && room; ++t) {
-          const int32_t there = joint.occupant(o.stand, t);
-          room = there == kNobody || there == o.robot;
-          if (room && there == kNobody) joint.reserve_position(o.robot, o.stand, t);
-        }
-      }
+      for (size_t i = 0; i < n && room; ++i) room = hold_stand(joint, i, tick_of(i));
       std::optional<PlannedTrip> mine;
       if (room) mine = plan_trip(joint, req, options_.convoy_max_expansions, must_end_before);
       for (size_t i = 0; i < n; ++i) joint.release(others[i].robot, now_);
       if (!mine) continue;
       reserve_trip(joint, robot, *mine, now_);
       // Then each of them again, the deepest first, with what is left of
-      // the gain: together they are back no later than before, in sum.
+      // the gain (together they are back no later than before, in sum), and
+      // the cells the later ones act from held for them until their turn.
+      for (size_t i = 1; i < n && room; ++i) room = hold_stand(joint, i, tick_of(i));
       int64_t slack = trip.end - mine->end;
       std::vector<PlannedTrip> again;
-      for (size_t i = 0; i < n; ++i) {
+      for (size_t i = 0; i < n && room; ++i) {
         const Robot& r = robots_[others[i].robot];
         TripRequest q{others[i].robot, others[i].op, others[i].cell, now_};
         q.act_at = tick_of(i);
+        joint.release(others[i].robot, now_);
         auto t = plan_trip(joint, q, options_.convoy_max_expansions, r.free_from + slack + 1);
         if (!t) break;
         slack -= t->end - r.free_from;
@@ -645,7 +653,7 @@ void Coordinator::assign(int32_t robot) {
 
 std::vector<ScheduleEvent> Coordinator::step() {
   convoy_tries_left_ = options_.convoy_leaders;
-  overtake_tries_left_ = options_.overtake_tries;
+  overtake_tries_left_ = options_.overtake_group;
   evacuate_parked();
   // No new work while someone is still stuck on the grid: the fallback of
   // every trip, the quiet grid, needs everyone else off it.

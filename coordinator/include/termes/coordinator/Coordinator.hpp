@@ -51,12 +51,13 @@ struct CoordinatorOptions {
   /// in steps of two (a block stood on comes two ticks after the one below
   /// it at the soonest).
   int32_t overtake_delay = 4;
-  /// Tries the trips of one tick may make, in all, to overtake; each group
-  /// size (below) of each trip is a try. It bounds the cost of a tick.
-  int32_t overtake_tries = 1;
-  /// Most robots one trip may overtake at once: the robots for the chain's
-  /// last blocks before its own.
-  int32_t overtake_group = 2;
+  /// Most robots one trip may overtake at once, the robots for the chain's
+  /// last blocks before its own; also the tries (one per group size) that
+  /// the trips of one tick may make in all, which bounds a tick's cost.
+  /// 2 takes the Eiffel Tower's rmst plan with 8 robots from 2165 to 2110
+  /// ticks, at about 2.4 times the time overtakes take on disney_hall with
+  /// 32 robots (`--overtake-group`).
+  int32_t overtake_group = 1;
   /// Overtakes are tried only while at most this many other tasks are
   /// ready: with more, free robots have other work, and a chain is not
   /// what holds the team back.
