@@ -345,6 +345,9 @@ TEST_F(DashboardServerTest, PublishingFromManyThreadsWhileClientsReadIsSafe) {
       for (int i = 0; !stop; ++i) {
         server_->publish(snapshot(i, t));
         server_->record({{"text", std::to_string(i)}});
+        // Three spinning writers on two cores can starve the server's
+        // thread past the reads' timeouts; yielding keeps them concurrent.
+        std::this_thread::yield();
       }
     });
   HttpConnection stream(port_);
