@@ -725,6 +725,17 @@ Plan dead_end_plan() {
   return p;
 }
 
+// Runs `plan` with the coordinator restarted at each tick before
+// `makespan` in turn; run_checked checks every schedule.
+void restart_at_every_tick(const Plan& plan, const sim::SimOptions& options, int64_t makespan,
+                           const std::string& what) {
+  for (int64_t t = 1; t < makespan; ++t) {
+    sim::SimOptions opts = options;
+    opts.changes = {{t, Kind::Restart}};
+    run_checked(plan, opts, what + ", restart at " + std::to_string(t));
+  }
+}
+
 TEST(Coordinator, ALeaderWalksOnUpADeadEndSoTheRobotBehindCanWork) {
   const Plan plan = dead_end_plan();
   ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
@@ -743,11 +754,7 @@ TEST(Coordinator, ALeaderWalksOnUpADeadEndSoTheRobotBehindCanWork) {
   // A restart at any tick drops every promise, the leader's wait and its
   // way back past the block that may not be there yet, and still leaves
   // everybody a way out.
-  for (int64_t t = 1; t < a.schedule.makespan; ++t) {
-    sim::SimOptions opts = with;
-    opts.changes = {{t, Kind::Restart}};
-    run_checked(plan, opts, "dead end, restart at " + std::to_string(t));
-  }
+  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end");
 }
 
 TEST(Coordinator, TwoLeadersRetreatTogetherUpTheEiffelTowersSpiral) {
@@ -784,11 +791,7 @@ TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
   // The second robot waits beyond the first one's block: a restart at any
   // tick, which drops that block if it is not placed yet, still leaves
   // everybody a way out.
-  for (int64_t t = 1; t < a.schedule.makespan; ++t) {
-    sim::SimOptions opts = with;
-    opts.changes = {{t, Kind::Restart}};
-    run_checked(plan, opts, "dead end, overtaken, restart at " + std::to_string(t));
-  }
+  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, overtaken");
 }
 
 TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
