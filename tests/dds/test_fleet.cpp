@@ -580,8 +580,12 @@ TEST(Fleet, HostileSamplesAreRefusedAndTheBuildGoesOn) {
   RobotStatus wrapping;
   wrapping.robot = 7;
   wrapping.sequence = UINT64_MAX;
-  RobotStatus bad_ack;  // acknowledges an assignment at or below the last it executed
-  bad_ack.robot = 7;
+  // Acknowledges an assignment at or below the last it executed. Another
+  // robot than `wrapping`'s: RobotState keeps one sample per robot, so on a
+  // loaded machine the second of two back to back replaced the first
+  // before the coordinator read it.
+  RobotStatus bad_ack;
+  bad_ack.robot = 6;
   bad_ack.sequence = 5;
   bad_ack.executing = 5;
   // A repeat of robot 0's first answer, long after: late, not hostile. It
