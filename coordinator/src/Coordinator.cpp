@@ -224,6 +224,13 @@ bool reserve_walk(Reservations& table, int32_t robot, int32_t cell,
 }
 }  // namespace
 
+const std::vector<char>& Coordinator::cells_of(const PlannedTrip& trip) {
+  scratch_cells_.assign(static_cast<size_t>(table_.grid().cells()), 0);
+  for (const ScheduleEvent& e : trip.events)
+    if (e.action == RobotAction::Enter || e.action == RobotAction::Move) scratch_cells_[e.cell] = 1;
+  return scratch_cells_;
+}
+
 bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
   // Only a trip that waits for others can gain.
   if (trip.end - now_ - static_cast<int64_t>(trip.events.size()) < options_.convoy_min_wait)
@@ -231,10 +238,7 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
   // Leaders: robots out on a trip whose way back crosses a cell of this
   // trip (the later trip was planned around them, so those are the ones in
   // its way), latest back first.
-  std::vector<char>& on_trip = scratch_cells_;
-  on_trip.assign(static_cast<size_t>(table_.grid().cells()), 0);
-  for (const ScheduleEvent& e : trip.events)
-    if (e.action == RobotAction::Enter || e.action == RobotAction::Move) on_trip[e.cell] = 1;
+  const std::vector<char>& on_trip = cells_of(trip);
   std::vector<int32_t> leaders;
   for (int32_t k = 0; k < robots_ever(); ++k) {
     const Robot& r = robots_[k];
@@ -358,11 +362,9 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
   if (trip.end - now_ - static_cast<int64_t>(trip.events.size()) < options_.convoy_min_wait)
     return false;
   const Grid& g = table_.grid();
-  const int32_t target = graph_.trips[graph_.tasks[task].first_trip + tasks_[task].next_trip].cell;
-  std::vector<char>& on_trip = scratch_cells_;
-  on_trip.assign(static_cast<size_t>(g.cells()), 0);
-  for (const ScheduleEvent& e : trip.events)
-    if (e.action == RobotAction::Enter || e.action == RobotAction::Move) on_trip[e.cell] = 1;
+  const TripRequest req = request(robot, task);
+  const int32_t target = req.cell;
+  const std::vector<char>& on_trip = cells_of(trip);
   // The others: robots still in the reservoir whose trips cross this one
   // and act near its target (a chain's last blocks before this one's), the
   // latest to act first.
@@ -394,7 +396,6 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
   std::sort(others.begin(), others.end(), [&](const Other& a, const Other& b) {
     return robots_[a.robot].act_tick > robots_[b.robot].act_tick;
   });
-  const TripRequest req = request(robot, task);
   const int64_t must_end_before = trip.end - options_.convoy_min_gain + 1;
   const size_t most = std::min(others.size(), static_cast<size_t>(options_.overtake_group));
   // Holds others[i]'s cell to act from, at its tick and the tick after,

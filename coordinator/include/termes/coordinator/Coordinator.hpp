@@ -209,6 +209,8 @@ class Coordinator {
   /// `trip` is the new trip, already in the table with the other's trip
   /// planned again, and it returns true.
   bool try_overtake(int32_t robot, int32_t task, PlannedTrip& trip);
+  /// Marks the cells `trip` stands on (scratch, valid until the next call).
+  const std::vector<char>& cells_of(const PlannedTrip& trip);
   /// A robot out on the grid whose way back a convoy revises: it is on
   /// `cell` at time `hold`, and its events from then on are its way back.
   struct Leader {
@@ -243,7 +245,7 @@ class Coordinator {
   int64_t trips_planned_ = 0;
   std::vector<int64_t> action_tick_;
   CoordinatorStats stats_;
-  std::vector<char> scratch_cells_;  // try_convoy's cells of a trip
+  std::vector<char> scratch_cells_;  // cells_of's marks
   int32_t convoy_tries_left_ = 0;    // in this tick
   int32_t overtake_tries_left_ = 0;  // in this tick
 };
