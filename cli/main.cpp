@@ -408,7 +408,7 @@ int run_sim(SimArgs args, bool tree_given) {
                   "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
                   "critical_path={} "
                   "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} "
-                  "overtakes={} order={} "
+                  "overtakes={} trains={} train_trips={} order={} "
                   "candidates={} "
                   "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
                   res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
@@ -416,6 +416,7 @@ int run_sim(SimArgs args, bool tree_given) {
                   solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
                   res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
                   res.stats.quiet_waits, res.stats.convoys, res.stats.retreats, res.stats.overtakes,
+                  res.stats.trains, res.stats.train_trips,
                   res.order == sim::TaskOrder::Layers ? "layers" : "urgency", res.candidates,
                   res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
       args.json);
@@ -572,6 +573,13 @@ int main(int argc, char** argv) {
   simc->add_flag("!--no-overtakes", sim_args.options.coordinator.overtakes,
                  "Never plan a trip ahead of a robot still in the reservoir, with that robot's "
                  "trip planned again behind it");
+  simc->add_flag("--trains", sim_args.options.coordinator.trains,
+                 "Send robots free now or soon up a one-lane ramp together for a chain of "
+                 "blocks, each standing on the one before, the robot for the last block first");
+  simc->add_option("--train-max", sim_args.options.coordinator.train_max,
+                   "Most blocks, and robots, in one train")
+      ->check(CLI::Range(2, 64))
+      ->capture_default_str();
   simc->add_option("--overtake-group", sim_args.options.coordinator.overtake_group,
                    "Most robots still in the reservoir that one trip may overtake at once (the "
                    "robots for a chain's last blocks before its own)")

@@ -5,6 +5,7 @@ add_library(termes_coordinator
   src/Build.cpp
   src/Coordinator.cpp
   src/Reservations.cpp
+  src/Trains.cpp
   src/TripPlanner.cpp)
 add_library(termes::coordinator ALIAS termes_coordinator)
 target_include_directories(termes_coordinator PUBLIC include)

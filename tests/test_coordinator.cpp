@@ -816,5 +816,33 @@ TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
   EXPECT_LT(b.schedule.makespan, c.schedule.makespan);
 }
 
+TEST(Coordinator, TrainsTakeChainsUpTheEiffelTowersSpiralAndStayLegal) {
+  // Robots free now or soon take a chain of the spire's blocks together,
+  // some of them on a trip that waits for their current one to end. Every
+  // schedule is legal and builds the target: with robots leaving while
+  // they still owe a train's trip, and with the coordinator restarted,
+  // which drops every promise, during the spire.
+  const Plan plan =
+      planner::make_plan(read_structure(std::string(TERMES_DATA_DIR) + "/eiffel.txt"));
+  sim::SimOptions with{.robots = 8, .order = sim::TaskOrder::Urgency};
+  with.coordinator.trains = true;
+  sim::SimOptions without = with;
+  without.coordinator.trains = false;
+  const auto a = run_checked(plan, with, "eiffel, trains");
+  const auto b = run_checked(plan, without, "eiffel, no trains");
+  EXPECT_GT(a.stats.trains, 0);
+  EXPECT_GE(a.stats.train_trips, 2 * a.stats.trains);
+  EXPECT_EQ(b.stats.trains, 0);
+  for (int64_t t = 400; t < a.schedule.makespan; t += 150) {
+    sim::SimOptions leave = with;
+    leave.changes = {{t, Kind::Leave, 2}, {t + 5, Kind::Leave, 5}};
+    const auto r = run_checked(plan, leave, "eiffel, trains, leave at " + std::to_string(t));
+    EXPECT_EQ(r.schedule.robots, 8);
+    sim::SimOptions restart = with;
+    restart.changes = {{t, Kind::Restart}};
+    run_checked(plan, restart, "eiffel, trains, restart at " + std::to_string(t));
+  }
+}
+
 }  // namespace
 }  // namespace termes

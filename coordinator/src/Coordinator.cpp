@@ -124,8 +124,9 @@ int32_t Coordinator::robots_active() const {
 
 bool Coordinator::finished() const {
   if (trips_planned_ < static_cast<int64_t>(graph_.trips.size())) return false;
-  return std::all_of(robots_.begin(), robots_.end(),
-                     [&](const Robot& r) { return r.free_from <= now_ && r.parked_on == kNobody; });
+  return std::all_of(robots_.begin(), robots_.end(), [&](const Robot& r) {
+    return r.free_from <= now_ && r.parked_on == kNobody && !r.next;
+  });
 }
 
 void Coordinator::push_ready(int32_t task) {
@@ -243,7 +244,7 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
   for (int32_t k = 0; k < robots_ever(); ++k) {
     const Robot& r = robots_[k];
     if (k == robot || !r.active || r.parked_on != kNobody || r.free_from <= now_ ||
-        r.act_tick < 0 || r.events.empty())
+        r.act_tick < 0 || r.events.empty() || r.next)
       continue;
     const int64_t hold = std::max(now_, r.act_tick + 1);
     if (std::any_of(r.events.begin(), r.events.end(), [&](const ScheduleEvent& e) {
@@ -377,7 +378,7 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
   std::vector<Other> others;
   for (int32_t k = 0; k < robots_ever(); ++k) {
     const Robot& r = robots_[k];
-    if (k == robot || !r.active || r.parked_on != kNobody || r.act_tick < now_ ||
+    if (k == robot || !r.active || r.parked_on != kNobody || r.act_tick < now_ || r.next ||
         r.events.empty() || r.events.front().action != RobotAction::Enter ||
         r.events.front().tick < now_)
       continue;
@@ -585,24 +586,34 @@ void Coordinator::commit(int32_t robot, int32_t task, const PlannedTrip& planned
 }
 
 void Coordinator::record(int32_t robot, int32_t task, const PlannedTrip& planned) {
+  const int64_t trip = graph_.tasks[task].first_trip + tasks_[task].next_trip;
+  install(robot, task, trip, planned);
+  if (promise(task, planned)) robots_[robot].task = -1;
+}
+
+void Coordinator::install(int32_t robot, int32_t task, int64_t trip, const PlannedTrip& planned) {
   Robot& r = robots_[robot];
   r.task = task;
-  stats_.trips++;
-  if (planned.waited_for_quiet) stats_.quiet_waits++;
   r.events.assign(planned.events.begin(), planned.events.end());
   r.events_all = planned.events;
   r.act_tick = planned.action_tick;
-  r.trip = graph_.tasks[task].first_trip + tasks_[task].next_trip;
+  r.trip = trip;
   r.free_from = planned.end;
+}
+
+bool Coordinator::promise(int32_t task, const PlannedTrip& planned) {
+  stats_.trips++;
+  if (planned.waited_for_quiet) stats_.quiet_waits++;
   ++trips_planned_;
   TaskState& ts = tasks_[task];
   action_tick_[graph_.tasks[task].first_trip + ts.next_trip] = planned.action_tick;
-  if (++ts.next_trip == graph_.tasks[task].trip_count) {
-    // The whole task is promised: its successors may now be planned against it.
-    for (int32_t s : graph_.successors_of(task))
-      if (--tasks_[s].waiting_for == 0) push_ready(s);
-    r.task = -1;
-  }
+  if (++ts.next_trip < graph_.tasks[task].trip_count) return false;
+  // The whole task is promised: its successors may now be planned against it.
+  for (int32_t s : graph_.successors_of(task))
+    // A train promises a chain's later tasks first (see try_train).
+    if (--tasks_[s].waiting_for == 0 && tasks_[s].next_trip < graph_.tasks[s].trip_count)
+      push_ready(s);
+  return true;
 }
 
 void Coordinator::assign(int32_t robot) {
@@ -641,6 +652,9 @@ void Coordinator::assign(int32_t robot) {
   const int32_t task = candidates[best];
   for (size_t i = 0; i < candidates.size(); ++i)
     if (i != best) push_ready(candidates[i]);
+  if (options_.trains && static_cast<int32_t>(ready_.size()) <= options_.overtake_ready &&
+      try_train(robot, task, best_trip))
+    return;
   if (options_.overtakes && overtake_tries_left_ > 0 &&
       static_cast<int32_t>(ready_.size()) <= options_.overtake_ready &&
       try_overtake(robot, task, best_trip)) {
@@ -658,6 +672,16 @@ std::vector<ScheduleEvent> Coordinator::step() {
   convoy_tries_left_ = options_.convoy_leaders;
   overtake_tries_left_ = options_.overtake_group;
   evacuate_parked();
+  // A train's trip waits for its robot's current trip to end (try_train).
+  for (int32_t k = 0; k < robots_ever(); ++k) {
+    Robot& r = robots_[k];
+    if (r.next && r.free_from <= now_) {
+      const Pending p = std::move(*r.next);
+      r.next.reset();
+      install(k, p.task, p.trip, p.planned);
+      r.task = -1;
+    }
+  }
   // No new work while someone is still stuck on the grid: the fallback of
   // every trip, the quiet grid, needs everyone else off it.
   const bool all_out = std::none_of(robots_.begin(), robots_.end(),

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <queue>
 #include <tuple>
 #include <vector>
@@ -62,6 +63,20 @@ struct CoordinatorOptions {
   /// ready: with more, free robots have other work, and a chain is not
   /// what holds the team back.
   int32_t overtake_ready = 2;
+  /// A chain of blocks on a one-lane ramp, each standing on the one before
+  /// (or, removing, each the one the last stood on), may go as a train:
+  /// robots free now or soon take it together, the robot for the last block
+  /// up first, and the blocks come two ticks apart (see Coordinator). Off by
+  /// default: on Table 2 it gains at most 4 % (16 robots), and on
+  /// disney_hall with 32 robots it takes the mean tick from 0.9 to 1.7 ms.
+  bool trains = false;
+  /// Fewest and most blocks in a train.
+  int32_t train_min = 2;
+  int32_t train_max = 8;
+  /// Most ticks a train's first block may come later than on its own trip.
+  int32_t train_wait = 8;
+  /// Robots still out on a trip join a train if back within this many ticks.
+  int32_t train_horizon = 16;
 };
 
 /// Counters the coordinator keeps while it runs.
@@ -75,6 +90,8 @@ struct CoordinatorStats {
   int64_t retreats = 0;       ///< leaders that walked on to wait out of a convoy's way
   int64_t pair_retreats = 0;  ///< convoys in which two leaders retreated together
   int64_t overtakes = 0;      ///< trips planned again, still in the reservoir, behind a later one
+  int64_t trains = 0;         ///< chains taken by several robots at once
+  int64_t train_trips = 0;    ///< trips in those trains
 
   CoordinatorStats& operator+=(const CoordinatorStats& o) {
     trips += o.trips;
@@ -87,6 +104,8 @@ struct CoordinatorStats {
     retreats += o.retreats;
     pair_retreats += o.pair_retreats;
     overtakes += o.overtakes;
+    trains += o.trains;
+    train_trips += o.train_trips;
     return *this;
   }
   int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
@@ -181,6 +200,13 @@ class Coordinator {
   int64_t trips_left() const { return static_cast<int64_t>(graph_.trips.size()) - trips_planned_; }
 
  private:
+  /// A train's trip for a robot still out on its current one: promised in
+  /// the table, and the robot's own from the time it is back.
+  struct Pending {
+    int32_t task;
+    int64_t trip;
+    PlannedTrip planned;
+  };
   struct Robot {
     bool active = true;
     bool leaving = false;
@@ -191,6 +217,7 @@ class Coordinator {
     std::vector<ScheduleEvent> events_all;  ///< of its current trip, from its start
     int64_t act_tick = -1;                  ///< of the current trip; -1: none
     int64_t trip = -1;                      ///< the task graph's trip it is on
+    std::optional<Pending> next;            ///< a train's trip after this one
   };
   struct TaskState {
     int32_t next_trip = 0;  ///< trips of the task already planned
@@ -209,6 +236,15 @@ class Coordinator {
   /// `trip` is the new trip, already in the table with the other's trip
   /// planned again, and it returns true.
   bool try_overtake(int32_t robot, int32_t task, PlannedTrip& trip);
+  /// Tries `task`, whose own trip for `robot` is `trip`, and the chain
+  /// after it (chain_from) as a train, with `robot` and robots that are
+  /// free now or soon. On success every trip is in the table and promised,
+  /// and it returns true.
+  bool try_train(int32_t robot, int32_t task, const PlannedTrip& trip);
+  /// `task` and, at most `most` in all, the single-trip tasks after it that
+  /// wait for nothing but the one before and act next to it on the ramp it
+  /// builds or takes down.
+  std::vector<int32_t> chain_from(int32_t task, size_t most) const;
   /// Marks the cells `trip` stands on (scratch, valid until the next call).
   const std::vector<char>& cells_of(const PlannedTrip& trip);
   /// A robot out on the grid whose way back a convoy revises: it is on
@@ -232,6 +268,11 @@ class Coordinator {
   void commit(int32_t robot, int32_t task, const PlannedTrip& trip);
   /// commit() without the reservation: the table already holds the trip.
   void record(int32_t robot, int32_t task, const PlannedTrip& trip);
+  /// The robot's side of record(): `planned` is its trip now.
+  void install(int32_t robot, int32_t task, int64_t trip, const PlannedTrip& planned);
+  /// The task's side of record(): its next trip acts at planned.action_tick.
+  /// True if that was its last trip, which may make its successors ready.
+  bool promise(int32_t task, const PlannedTrip& planned);
   void push_ready(int32_t task);
 
   const planner::TaskGraph& graph_;
@@ -248,6 +289,7 @@ class Coordinator {
   std::vector<char> scratch_cells_;  // cells_of's marks
   int32_t convoy_tries_left_ = 0;    // in this tick
   int32_t overtake_tries_left_ = 0;  // in this tick
+  int64_t train_tried_at_ = -1;      // the last tick a train was tried
 };
 
 }  // namespace termes::coordinator
