@@ -573,9 +573,9 @@ int main(int argc, char** argv) {
   simc->add_flag("!--no-overtakes", sim_args.options.coordinator.overtakes,
                  "Never plan a trip ahead of a robot still in the reservoir, with that robot's "
                  "trip planned again behind it");
-  simc->add_flag("--trains", sim_args.options.coordinator.trains,
-                 "Send robots free now or soon up a one-lane ramp together for a chain of "
-                 "blocks, each standing on the one before, the robot for the last block first");
+  simc->add_flag("!--no-trains", sim_args.options.coordinator.trains,
+                 "Never send robots free now or soon up a one-lane ramp together for a chain "
+                 "of blocks, each standing on the one before, the robot for the last block first");
   simc->add_option("--train-max", sim_args.options.coordinator.train_max,
                    "Most blocks, and robots, in one train")
       ->check(CLI::Range(2, 64))

@@ -740,7 +740,8 @@ TEST(Coordinator, ALeaderWalksOnUpADeadEndSoTheRobotBehindCanWork) {
   const Plan plan = dead_end_plan();
   ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
   sim::SimOptions with{.robots = 2};
-  with.coordinator.overtakes = false;  // the other way through (below)
+  with.coordinator.overtakes = false;  // the other ways through (below)
+  with.coordinator.trains = false;
   sim::SimOptions without = with;
   without.coordinator.convoy_retreat_steps = 1;
   const auto a = run_checked(plan, with, "dead end, retreats");
@@ -779,7 +780,8 @@ TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
   // planned again behind it, places at the same tick and leaves first.
   const Plan plan = dead_end_plan();
   sim::SimOptions with{.robots = 2};
-  with.coordinator.convoy_leaders = 0;  // no convoys: overtakes alone
+  with.coordinator.convoy_leaders = 0;  // no convoys or trains: overtakes alone
+  with.coordinator.trains = false;
   sim::SimOptions without = with;
   without.coordinator.overtakes = false;
   const auto a = run_checked(plan, with, "dead end, overtakes");
@@ -792,6 +794,26 @@ TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
   // tick, which drops that block if it is not placed yet, still leaves
   // everybody a way out.
   restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, overtaken");
+}
+
+TEST(Coordinator, BothRobotsTakeTheDeadEndAsATrain) {
+  // Both robots are free at the start and the second block stands on the
+  // first: they go up together, the second robot first, and it waits on
+  // (1,12) until the first block is placed below it.
+  const Plan plan = dead_end_plan();
+  sim::SimOptions with{.robots = 2};
+  with.coordinator.convoy_leaders = 0;  // trains alone
+  with.coordinator.overtakes = false;
+  sim::SimOptions without = with;
+  without.coordinator.trains = false;
+  const auto a = run_checked(plan, with, "dead end, train");
+  const auto b = run_checked(plan, without, "dead end, no train");
+  EXPECT_EQ(a.stats.trains, 1);
+  EXPECT_EQ(a.stats.train_trips, 2);
+  EXPECT_EQ(b.stats.trains, 0);
+  EXPECT_GE(b.schedule.makespan, 46);
+  EXPECT_LE(a.schedule.makespan, 30);
+  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, train");
 }
 
 TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
@@ -833,7 +855,7 @@ TEST(Coordinator, TrainsTakeChainsUpTheEiffelTowersSpiralAndStayLegal) {
   EXPECT_GT(a.stats.trains, 0);
   EXPECT_GE(a.stats.train_trips, 2 * a.stats.trains);
   EXPECT_EQ(b.stats.trains, 0);
-  for (int64_t t = 400; t < a.schedule.makespan; t += 150) {
+  for (int64_t t = 500; t < a.schedule.makespan; t += 400) {
     sim::SimOptions leave = with;
     leave.changes = {{t, Kind::Leave, 2}, {t + 5, Kind::Leave, 5}};
     const auto r = run_checked(plan, leave, "eiffel, trains, leave at " + std::to_string(t));

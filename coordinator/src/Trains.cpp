@@ -84,20 +84,30 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
   // What one trip at a time would give, each as early as it can be, by the
   // same robots: the train must bring the chain's last block sooner, with
   // the robots back no later in sum.
+  // All in the table itself, and taken back: a copy of it per try cost
+  // more than the searches on disney_hall with 32 robots.
   int64_t seq_last = 0, seq_ends = 0;
   {
-    Reservations seq = table_;
-    for (size_t i = 0; i < m; ++i) {
+    std::vector<std::pair<TripRequest, int64_t>> done;  // and the action's tick
+    bool planned = true;
+    for (size_t i = 0; i < m && planned; ++i) {
       TripRequest q = reqs[i];
       q.robot = reqs[m - 1 - i].robot;
       q.earliest = reqs[m - 1 - i].earliest;
-      auto t = plan_trip(seq, q, options_.convoy_max_expansions, kNoEnd);
-      if (!t) return false;
+      auto t = plan_trip(table_, q, options_.convoy_max_expansions, kNoEnd);
+      planned = t.has_value();
+      if (!planned) break;
       stats_.expansions += t->expansions;
-      reserve_trip(seq, q.robot, *t, q.earliest);
+      reserve_trip(table_, q.robot, *t, q.earliest);
+      done.emplace_back(q, t->action_tick);
       seq_last = t->action_tick;
       seq_ends += t->end;
     }
+    for (size_t i = done.size(); i-- > 0;) {
+      table_.release(done[i].first.robot, done[i].first.earliest);
+      table_.withdraw_last_action(done[i].first.cell, done[i].second);
+    }
+    if (!planned) return false;
   }
   // The first block no sooner than on its own trip, which already waits
   // for whatever is in the way; a little later is worth it if the rest then
@@ -105,13 +115,18 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
   const int64_t first = trip.action_tick;
   for (int64_t a1 = first; a1 <= first + options_.train_wait; a1 += kTrainSpacing) {
     bool valid = true;
-    for (size_t i = 0; i < m && valid; ++i)
-      valid = a1 + kTrainSpacing * static_cast<int64_t>(i) > table_.last_use(reqs[i].cell);
+    // Each block after the last use of its cell, and after its robot is
+    // back from its current trip (the holds below are released from then).
+    for (size_t i = 0; i < m && valid; ++i) {
+      const int64_t tick = a1 + kTrainSpacing * static_cast<int64_t>(i);
+      valid = tick > table_.last_use(reqs[i].cell) && tick > reqs[i].earliest;
+    }
     if (!valid) continue;
-    Reservations joint = table_;
+    // The train's last block must come sooner than one at a time.
+    if (a1 + kTrainSpacing * static_cast<int64_t>(m - 1) >= seq_last) break;
     for (size_t i = 0; i < m; ++i) {
       reqs[i].act_at = a1 + kTrainSpacing * static_cast<int64_t>(i);
-      joint.reserve_action(reqs[i].cell, reqs[i].act_at, reqs[i].op == Op::Add ? 1 : -1);
+      table_.reserve_action(reqs[i].cell, reqs[i].act_at, reqs[i].op == Op::Add ? 1 : -1);
     }
     // Each robot's cell to act from, the plan's, is held for it at its tick
     // and the tick after, so the trips planned before its own leave it
@@ -122,26 +137,28 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
       const int32_t stand = graph_.trips[graph_.tasks[chain[i]].first_trip].stand;
       if (stand == kReservoir) continue;
       for (int64_t t = reqs[i].act_at; t <= reqs[i].act_at + 1 && ok; ++t) {
-        const int32_t there = joint.occupant(stand, t);
-        ok = there == kNobody;
-        if (ok) joint.reserve_position(reqs[i].robot, stand, t);
+        ok = table_.occupant(stand, t) == kNobody;
+        if (ok) table_.reserve_position(reqs[i].robot, stand, t);
       }
     }
     std::vector<PlannedTrip> trips(m);
+    int64_t ends = 0;
     for (size_t i = m; i-- > 0 && ok;) {
-      joint.release(reqs[i].robot, reqs[i].earliest);
-      auto t = plan_trip(joint, reqs[i], options_.convoy_max_expansions, kNoEnd);
+      table_.release(reqs[i].robot, reqs[i].earliest);
+      auto t = plan_trip(table_, reqs[i], options_.convoy_max_expansions, kNoEnd);
       stats_.expansions += t ? t->expansions : 0;
       ok = t && t->action_tick == reqs[i].act_at;
       if (!ok) break;
-      reserve_trip(joint, reqs[i].robot, *t, reqs[i].earliest, kNobody, true);
+      reserve_trip(table_, reqs[i].robot, *t, reqs[i].earliest, kNobody, true);
+      ends += t->end;
       trips[i] = std::move(*t);
     }
-    if (!ok) continue;
-    int64_t ends = 0;
-    for (const PlannedTrip& t : trips) ends += t.end;
-    if (reqs[m - 1].act_at >= seq_last || ends > seq_ends) continue;
-    table_ = std::move(joint);
+    if (!ok || ends > seq_ends) {
+      // Take the try back: the walks and holds, then the blocks, last first.
+      for (size_t i = 0; i < m; ++i) table_.release(reqs[i].robot, reqs[i].earliest);
+      for (size_t i = m; i-- > 0;) table_.withdraw_last_action(reqs[i].cell, reqs[i].act_at);
+      continue;
+    }
     // The chain's later tasks are promised before their predecessors, so
     // that none of them goes back into the ready set.
     for (size_t i = m; i-- > 0;) {

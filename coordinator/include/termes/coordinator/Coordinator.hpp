@@ -66,10 +66,10 @@ struct CoordinatorOptions {
   /// A chain of blocks on a one-lane ramp, each standing on the one before
   /// (or, removing, each the one the last stood on), may go as a train:
   /// robots free now or soon take it together, the robot for the last block
-  /// up first, and the blocks come two ticks apart (see Coordinator). Off by
-  /// default: on Table 2 it gains at most 4 % (16 robots), and on
-  /// disney_hall with 32 robots it takes the mean tick from 0.9 to 1.7 ms.
-  bool trains = false;
+  /// up first, and the blocks come two ticks apart (see Coordinator). On
+  /// Table 2 it gains up to 4.5 % with 16 robots, and within 1 % either way
+  /// with 8 or fewer.
+  bool trains = true;
   /// Fewest and most blocks in a train.
   int32_t train_min = 2;
   int32_t train_max = 8;
@@ -168,6 +168,20 @@ struct CoordinatorStats {
 /// it. It is kept if all are back, in sum, no later than before. A trip
 /// planned again is a whole trip out of the reservoir and back, around
 /// every promise, like any other.
+///
+/// Trains: a chain of blocks up a one-lane ramp, each standing on the one
+/// before (or, taking a ramp down, each the one the last robot stood on),
+/// needs its robots in the lane in the reverse of the order they act in,
+/// which trips planned one at a time never give. So when such a chain
+/// becomes ready, robots free now or back within train_horizon ticks take
+/// it together: its blocks are promised two ticks apart, the cells they
+/// are placed from held, and the trips planned from the last block's to
+/// the first's, each around the ones ahead of it. A robot still out gets
+/// its train trip when it is back (Robot::next), and is meanwhile never a
+/// convoy's leader nor overtaken, so its current trip stays as promised.
+/// It is kept if the last block comes sooner than with one trip after the
+/// other and the robots are back no later in sum. Every train trip is a
+/// whole trip from the reservoir, planned around every promise.
 class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
