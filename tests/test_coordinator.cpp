@@ -816,6 +816,43 @@ TEST(Coordinator, BothRobotsTakeTheDeadEndAsATrain) {
   restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, train");
 }
 
+// The dead end's two blocks taken down again: the top one from (1,11),
+// then (1,11) itself from (1,10).
+Plan dead_end_removal_plan() {
+  const Plan built = dead_end_plan();
+  Plan p = built;
+  p.actions.clear();
+  p.initial = built.input;
+  p.input = *built.initial;
+  auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
+  std::vector<int32_t> route;
+  for (int c = 0; c <= 11; ++c) route.push_back(cell(1, c));
+  p.add_routed(Op::Remove, cell(1, 12), route);
+  route.pop_back();
+  p.add_routed(Op::Remove, cell(1, 11), route);
+  return p;
+}
+
+TEST(Coordinator, BothRobotsTakeTheDeadEndDownAsATrain) {
+  // Taking the lane down, the robot for the top block goes first, and once
+  // it has it steps on onto that cell, freeing (1,11) for the other one.
+  const Plan plan = dead_end_removal_plan();
+  ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
+  sim::SimOptions with{.robots = 2};
+  with.coordinator.convoy_leaders = 0;  // trains alone
+  with.coordinator.overtakes = false;
+  sim::SimOptions without = with;
+  without.coordinator.trains = false;
+  const auto a = run_checked(plan, with, "dead end down, train");
+  const auto b = run_checked(plan, without, "dead end down, no train");
+  EXPECT_EQ(a.stats.trains, 1);
+  EXPECT_EQ(b.stats.trains, 0);
+  // One robot at a time takes 47 ticks; as a train, 28.
+  EXPECT_GE(b.schedule.makespan, 46);
+  EXPECT_LE(a.schedule.makespan, 30);
+  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end down, train");
+}
+
 TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
   // Up the spire, a trip may get ahead of the robots for the two blocks
   // before its own together; every schedule stays legal, and the build is

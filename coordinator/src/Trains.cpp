@@ -74,11 +74,16 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
   const size_t m = chain.size();
   if (m >= static_cast<size_t>(options_.train_min)) train_tried_at_ = now_;
   if (m < static_cast<size_t>(options_.train_min)) return false;
-  // The robot for the last block goes up first: the soonest back takes it.
+  // The deepest robot in the lane goes up first, and the soonest back
+  // takes it: building, the one for the last block, whose block stands on
+  // all the others; taking down, the one for the first, which then steps on
+  // into the dead end to free the cell it stood on for the next.
+  const bool adds = graph_.trips[graph_.tasks[task].first_trip].op == Op::Add;
+  auto depth = [&](size_t i) { return adds ? m - 1 - i : i; };  // 0: the deepest
   std::vector<TripRequest> reqs;
   for (size_t i = 0; i < m; ++i) {
     const planner::Trip& t = graph_.trips[graph_.tasks[chain[i]].first_trip];
-    const Member& c = crew[m - 1 - i];
+    const Member& c = crew[depth(i)];
     reqs.push_back(TripRequest{c.robot, t.op, t.cell, c.from});
   }
   // What one trip at a time would give, each as early as it can be, by the
@@ -92,8 +97,8 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
     bool planned = true;
     for (size_t i = 0; i < m && planned; ++i) {
       TripRequest q = reqs[i];
-      q.robot = reqs[m - 1 - i].robot;
-      q.earliest = reqs[m - 1 - i].earliest;
+      q.robot = crew[i].robot;
+      q.earliest = crew[i].from;
       auto t = plan_trip(table_, q, options_.convoy_max_expansions, kNoEnd);
       planned = t.has_value();
       if (!planned) break;
@@ -143,7 +148,8 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
     }
     std::vector<PlannedTrip> trips(m);
     int64_t ends = 0;
-    for (size_t i = m; i-- > 0 && ok;) {
+    for (size_t d = 0; d < m && ok; ++d) {
+      const size_t i = depth(d);
       table_.release(reqs[i].robot, reqs[i].earliest);
       auto t = plan_trip(table_, reqs[i], options_.convoy_max_expansions, kNoEnd);
       stats_.expansions += t ? t->expansions : 0;
