@@ -385,7 +385,7 @@ TEST(TripPlanner, APromisedActionIsPlannedAgainAtItsOwnTick) {
       // Acting at any other tick is not the promised action.
       auto early = trip->events;
       for (auto& e : early)
-        if (e.action == RobotAction::Place || e.action == RobotAction::Remove) e.tick -= 1;
+        if (is_block_action(e.action)) e.tick -= 1;
       EXPECT_FALSE(coordinator::trip_fits(again, p, early));
       coordinator::reserve_trip(again, q.robot, *trip, q.earliest, coordinator::kNobody, true);
       std::vector<int32_t> after;

@@ -382,9 +382,8 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
         r.events.empty() || r.events.front().action != RobotAction::Enter ||
         r.events.front().tick < now_)
       continue;
-    const auto act = std::find_if(r.events.begin(), r.events.end(), [](const ScheduleEvent& e) {
-      return e.action == RobotAction::Place || e.action == RobotAction::Remove;
-    });
+    const auto act = std::find_if(r.events.begin(), r.events.end(),
+                                  [](const ScheduleEvent& e) { return is_block_action(e.action); });
     if (std::abs(g.row(act->cell) - g.row(target)) + std::abs(g.col(act->cell) - g.col(target)) >
             kOvertakeReach ||
         std::none_of(r.events.begin(), r.events.end(), [&](const ScheduleEvent& e) {

@@ -602,8 +602,7 @@ void defer_waits(const Reservations& table, const TripRequest& req, PlannedTrip&
     }
   }
   for (const ScheduleEvent& e : ev)
-    if (e.action == RobotAction::Place || e.action == RobotAction::Remove)
-      trip.action_tick = e.tick;
+    if (is_block_action(e.action)) trip.action_tick = e.tick;
 }
 
 }  // namespace

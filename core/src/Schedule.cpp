@@ -23,9 +23,8 @@ std::optional<RobotAction> parse_action_name(std::string_view name) {
 }
 
 int64_t Schedule::operations() const {
-  return std::count_if(events.begin(), events.end(), [](const ScheduleEvent& e) {
-    return e.action == RobotAction::Place || e.action == RobotAction::Remove;
-  });
+  return std::count_if(events.begin(), events.end(),
+                       [](const ScheduleEvent& e) { return is_block_action(e.action); });
 }
 
 }  // namespace termes

@@ -95,9 +95,8 @@ SimResult simulate_once(const Plan& plan, const SimOptions& options) {
   }
   s.robots = next_id;
   s.makespan = s.events.empty() ? 0 : s.events.back().tick + 1;
-  res.operations = std::count_if(s.events.begin(), s.events.end(), [](const ScheduleEvent& e) {
-    return e.action == RobotAction::Place || e.action == RobotAction::Remove;
-  });
+  res.operations = std::count_if(s.events.begin(), s.events.end(),
+                                 [](const ScheduleEvent& e) { return is_block_action(e.action); });
   res.stats = build.stats();
   res.resumptions = build.resumptions();
   if (!tick_seconds.empty()) {

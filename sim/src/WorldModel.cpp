@@ -17,7 +17,6 @@ using Verdict = std::optional<ScheduleViolation>;
 constexpr int32_t kNobody = -1;
 constexpr int32_t kStays = -2;  // next_: the robot neither moves nor exits this tick
 
-bool is_op(RobotAction a) { return a == RobotAction::Place || a == RobotAction::Remove; }
 bool arrives(RobotAction a) { return a == RobotAction::Enter || a == RobotAction::Move; }
 
 Verdict fail(const ScheduleEvent& e, R rule, std::string detail) {
@@ -207,7 +206,7 @@ Verdict WorldModel::judge_conflicts(const ScheduleEvent& e) const {
       return fail(e, R::Swap,
                   fmt::format("robot {} moves from {} to {} as this one moves back", b, at(c),
                               at(pos_[k])));
-  } else if (is_op(e.action)) {
+  } else if (is_block_action(e.action)) {
     if (occupant_[c] != kNobody)
       return fail(
           e, R::OpOnOccupiedCell,

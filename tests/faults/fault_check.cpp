@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     ++actions;
     robots.insert(l.robot);
     if (!seen.insert({l.robot, l.sequence}).second) ++duplicates;
-    if (*action == RobotAction::Place || *action == RobotAction::Remove) ++blocks;
+    if (is_block_action(*action)) ++blocks;
     if (quiet_robots.count(l.robot) && l.wall_ms > quiet_from && l.wall_ms < quiet_to)
       ++quiet_violations;
     ScheduleEvent e;

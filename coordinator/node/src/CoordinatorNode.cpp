@@ -708,7 +708,7 @@ class CoordinatorNode {
         const ScheduleEvent& e = o.event;
         if (e.action == RobotAction::Enter || e.action == RobotAction::Move) cell_[robot] = e.cell;
         if (e.action == RobotAction::Exit) cell_[robot] = kOffGrid;
-        if (e.action == RobotAction::Place || e.action == RobotAction::Remove) {
+        if (is_block_action(e.action)) {
           ++operations_;
           credit(robot);
         }

@@ -74,7 +74,7 @@ struct CoordinatorOptions {
   int32_t train_min = 2;
   int32_t train_max = 8;
   /// Most ticks a train's first block may come later than on its own trip.
-  int32_t train_wait = 8;
+  int32_t train_wait = 4;
   /// Robots still out on a trip join a train if back within this many ticks.
   int32_t train_horizon = 16;
 };

@@ -12,6 +12,11 @@ namespace termes {
 /// event for a robot is a wait.
 enum class RobotAction : int8_t { Enter, Move, Place, Remove, Exit };
 
+/// A block action: a place or a remove.
+constexpr bool is_block_action(RobotAction a) {
+  return a == RobotAction::Place || a == RobotAction::Remove;
+}
+
 /// The action's name in `termes-schedule/1` files: "enter", "move", "place",
 /// "remove" or "exit".
 std::string_view action_name(RobotAction action);
