@@ -288,13 +288,15 @@ int run_robots(std::ostream& out, const BenchOptions& options) {
   fmt::print(out,
              "\ntargets: speed-up >= 2.5 at K=3 on {}/{} Table 2 models; >= 5 at K=8 on {}/{}; "
              "makespan <= 1.3 LB for K <= 8 in {}/{} cells; 1-robot makespan within 5% of the "
-             "plan's trip ticks: {}; disney_hall K=32 coordinator time per tick: median {:.4f} ms "
-             "over all ticks (target < 1 ms), mean {:.3f} ms, median {:.3f} ms over ticks that "
-             "planned a trip; with the tree chosen for the team, team speed-up >= 2.5 at K=3 on "
-             "{}/{}, >= 5 at K=8 on {}/{}, makespan <= 1.3 LB for K <= 8 in {}/{} cells\n",
+             "plan's trip ticks: {}; disney_hall K=32 coordinator time per tick that plans a trip: "
+             "median {:.3f} ms (target < 1 ms: {}), and over all ticks mean {:.3f} ms, median "
+             "{:.4f} ms (most ticks plan nothing); with the tree chosen for the team, team "
+             "speed-up >= 2.5 at K=3 on {}/{}, >= 5 at K=8 on {}/{}, makespan <= 1.3 LB for "
+             "K <= 8 in {}/{} cells\n",
              speedup3_ok, table2_models, speedup8_ok, table2_models, ratio_ok, ratio_cells,
-             honest ? "yes" : "NO", disney_all_median_ms, disney_mean_ms, disney_median_ms,
-             team3_ok, table2_models, team8_ok, table2_models, team_ratio_ok, team_ratio_cells);
+             honest ? "yes" : "NO", disney_median_ms, disney_median_ms < 1.0 ? "met" : "not met",
+             disney_mean_ms, disney_all_median_ms, team3_ok, table2_models, team8_ok, table2_models,
+             team_ratio_ok, team_ratio_cells);
   fmt::print(out, "illegal schedules or plans: {}\n", illegal);
   return illegal ? 1 : 0;
 }
