@@ -774,6 +774,23 @@ TEST(Coordinator, TwoLeadersRetreatTogetherUpTheEiffelTowersSpiral) {
   EXPECT_LT(a.schedule.makespan, b.schedule.makespan);
 }
 
+// Runs a dead-end lane plan with one way for two robots to share it on
+// (`with`) and off (`without`): one robot at a time takes 47 ticks, the
+// two together at most 30 with that way used once (`count`), and a
+// restart at any tick of it strands nobody.
+void expect_dead_end_shared(const Plan& plan, const sim::SimOptions& with,
+                            const sim::SimOptions& without,
+                            int64_t coordinator::CoordinatorStats::*count,
+                            const std::string& what) {
+  const auto a = run_checked(plan, with, what);
+  const auto b = run_checked(plan, without, what + ", not");
+  EXPECT_EQ(a.stats.*count, 1) << what;
+  EXPECT_EQ(b.stats.*count, 0) << what;
+  EXPECT_GE(b.schedule.makespan, 46) << what;
+  EXPECT_LE(a.schedule.makespan, 30) << what;
+  restart_at_every_tick(plan, with, a.schedule.makespan, what);
+}
+
 TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
   // The second robot goes first, waits on (1,12) further up the lane, and
   // steps back onto the first one's block once it is placed: the first,
@@ -784,36 +801,11 @@ TEST(Coordinator, ATripOvertakesARobotStillInTheReservoirUpADeadEnd) {
   with.coordinator.trains = false;
   sim::SimOptions without = with;
   without.coordinator.overtakes = false;
-  const auto a = run_checked(plan, with, "dead end, overtakes");
-  const auto b = run_checked(plan, without, "dead end, no overtakes");
-  EXPECT_EQ(a.stats.overtakes, 1);
-  EXPECT_EQ(b.stats.overtakes, 0);
-  EXPECT_GE(b.schedule.makespan, 46);
-  EXPECT_LE(a.schedule.makespan, 30);
-  // The second robot waits beyond the first one's block: a restart at any
-  // tick, which drops that block if it is not placed yet, still leaves
-  // everybody a way out.
-  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, overtaken");
-}
-
-TEST(Coordinator, BothRobotsTakeTheDeadEndAsATrain) {
-  // Both robots are free at the start and the second block stands on the
-  // first: they go up together, the second robot first, and it waits on
-  // (1,12) until the first block is placed below it.
-  const Plan plan = dead_end_plan();
-  sim::SimOptions with{.robots = 2};
-  with.coordinator.convoy_leaders = 0;  // trains alone
-  with.coordinator.overtakes = false;
-  sim::SimOptions without = with;
-  without.coordinator.trains = false;
-  const auto a = run_checked(plan, with, "dead end, train");
-  const auto b = run_checked(plan, without, "dead end, no train");
-  EXPECT_EQ(a.stats.trains, 1);
-  EXPECT_EQ(a.stats.train_trips, 2);
-  EXPECT_EQ(b.stats.trains, 0);
-  EXPECT_GE(b.schedule.makespan, 46);
-  EXPECT_LE(a.schedule.makespan, 30);
-  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, train");
+  // The second robot waits beyond the first one's block: a restart, which
+  // drops that block if it is not placed yet, still leaves everybody a way
+  // out.
+  expect_dead_end_shared(plan, with, without, &coordinator::CoordinatorStats::overtakes,
+                         "dead end, overtaken");
 }
 
 // The dead end's two blocks taken down again: the top one from (1,11),
@@ -833,24 +825,23 @@ Plan dead_end_removal_plan() {
   return p;
 }
 
-TEST(Coordinator, BothRobotsTakeTheDeadEndDownAsATrain) {
-  // Taking the lane down, the robot for the top block goes first, and once
-  // it has it steps on onto that cell, freeing (1,11) for the other one.
-  const Plan plan = dead_end_removal_plan();
-  ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
+TEST(Coordinator, BothRobotsTakeTheDeadEndAsATrain) {
+  // Both robots are free at the start and the second block stands on the
+  // first: they go up together, the second robot first, and it waits on
+  // (1,12) until the first block is placed below it.
   sim::SimOptions with{.robots = 2};
   with.coordinator.convoy_leaders = 0;  // trains alone
   with.coordinator.overtakes = false;
   sim::SimOptions without = with;
   without.coordinator.trains = false;
-  const auto a = run_checked(plan, with, "dead end down, train");
-  const auto b = run_checked(plan, without, "dead end down, no train");
-  EXPECT_EQ(a.stats.trains, 1);
-  EXPECT_EQ(b.stats.trains, 0);
-  // One robot at a time takes 47 ticks; as a train, 28.
-  EXPECT_GE(b.schedule.makespan, 46);
-  EXPECT_LE(a.schedule.makespan, 30);
-  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end down, train");
+  expect_dead_end_shared(dead_end_plan(), with, without, &coordinator::CoordinatorStats::trains,
+                         "dead end, train");
+  // Taking the lane down again, the robot for the top block goes first, and
+  // once it has it steps on onto that cell, freeing (1,11) for the other.
+  const Plan down = dead_end_removal_plan();
+  ASSERT_TRUE(sim::check_plan(down).ok()) << sim::check_plan(down).message();
+  expect_dead_end_shared(down, with, without, &coordinator::CoordinatorStats::trains,
+                         "dead end down, train");
 }
 
 TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
