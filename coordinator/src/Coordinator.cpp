@@ -639,7 +639,12 @@ void Coordinator::assign(int32_t robot) {
   PlannedTrip best_trip = plan_for(robot, candidates[0]);
   stats_.expansions += best_trip.expansions;
   for (size_t i = 1; i < candidates.size(); ++i) {
-    // Only a trip that ends sooner matters, so the search stops once none can.
+    // Only a trip that ends sooner matters, so the search stops once none
+    // can, and is not even set up (its bounds cost a breadth-first search
+    // of the grid) if the shortest conceivable trip could not.
+    const planner::Trip& next =
+        graph_.trips[graph_.tasks[candidates[i]].first_trip + tasks_[candidates[i]].next_trip];
+    if (now_ + next.min_ticks >= best_trip.end) continue;
     auto trip =
         plan_trip(table_, request(robot, candidates[i]), options_.max_expansions, best_trip.end);
     if (trip) {
