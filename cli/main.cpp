@@ -575,7 +575,7 @@ int main(int argc, char** argv) {
                  "trip planned again behind it");
   simc->add_flag("!--no-trains", sim_args.options.coordinator.trains,
                  "Never send robots free now or soon up a one-lane ramp together for a chain "
-                 "of blocks, each standing on the one before, the robot for the last block first");
+                 "of blocks, each standing on the one before, the deepest robot in the lane first");
   simc->add_option("--train-max", sim_args.options.coordinator.train_max,
                    "Most blocks, and robots, in one train")
       ->check(CLI::Range(2, 64))

@@ -65,8 +65,8 @@ struct CoordinatorOptions {
   int32_t overtake_ready = 2;
   /// A chain of blocks on a one-lane ramp, each standing on the one before
   /// (or, removing, each the one the last stood on), may go as a train:
-  /// robots free now or soon take it together, the robot for the last block
-  /// up first, and the blocks come two ticks apart (see Coordinator). On
+  /// robots free now or soon take it together, the deepest robot in the
+  /// lane up first, and the blocks come two ticks apart (see Coordinator). On
   /// Table 2 it gains up to 4.5 % with 16 robots, and within 1 % either way
   /// with 8 or fewer.
   bool trains = true;
@@ -175,8 +175,10 @@ struct CoordinatorStats {
 /// which trips planned one at a time never give. So when such a chain
 /// becomes ready, robots free now or back within train_horizon ticks take
 /// it together: its blocks are promised two ticks apart, the cells they
-/// are placed from held, and the trips planned from the last block's to
-/// the first's, each around the ones ahead of it. A robot still out gets
+/// are placed from held, and the trips planned deepest in the lane first
+/// (building, the last block's; taking down, the first's, whose robot
+/// steps on onto the cell it freed), each around the ones ahead of it.
+/// A robot still out gets
 /// its train trip when it is back (Robot::next), and is meanwhile never a
 /// convoy's leader nor overtaken, so its current trip stays as promised.
 /// It is kept if the last block comes sooner than with one trip after the
