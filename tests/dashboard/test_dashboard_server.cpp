@@ -338,6 +338,9 @@ TEST_F(DashboardServerTest, KeepAliveConnectionsServeSeveralRequests) {
 
 TEST_F(DashboardServerTest, PublishingFromManyThreadsWhileClientsReadIsSafe) {
   start(kToken);
+  // A state before the writers start: under load, the first read could
+  // otherwise come before any writer's first publish, and find none.
+  server_->publish(snapshot(0, 0));
   std::atomic<bool> stop{false};
   std::vector<std::thread> writers;
   for (int t = 0; t < 3; ++t)
