@@ -99,10 +99,12 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
       TripRequest q = reqs[i];
       q.robot = crew[i].robot;
       q.earliest = crew[i].from;
-      auto t = plan_trip(table_, q, options_.convoy_max_expansions, kNoEnd);
+      // The first is `robot`'s own trip, planned on this very table.
+      auto t = i == 0 ? std::optional<PlannedTrip>(trip)
+                      : plan_trip(table_, q, options_.convoy_max_expansions, kNoEnd);
       planned = t.has_value();
       if (!planned) break;
-      stats_.expansions += t->expansions;
+      if (i > 0) stats_.expansions += t->expansions;
       reserve_trip(table_, q.robot, *t, q.earliest);
       done.emplace_back(q, t->action_tick);
       seq_last = t->action_tick;

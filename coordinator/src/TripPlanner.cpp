@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdlib>
 #include <limits>
-#include <queue>
+#include <stdexcept>
 
 namespace termes::coordinator {
 
@@ -266,6 +266,29 @@ const RelaxedDistances& relaxed_distances(const Reservations& t, int64_t from, i
   return kept[slot];
 }
 
+// An open-list entry (f, on_grid, -time, node) packed into two words, so
+// that the heap compares two integers rather than a tuple of four: times are
+// relative to the search's start and fit in 32 bits, as do f and on_grid.
+struct OpenKey {
+  uint64_t hi;  // f, on_grid
+  uint64_t lo;  // ~time, node + 1
+  OpenKey(int64_t f, int32_t on_grid, int64_t relative_time, int32_t node)
+      : hi(static_cast<uint64_t>(f) << 32 | static_cast<uint32_t>(on_grid)),
+        lo(static_cast<uint64_t>(0xFFFFFFFFu - static_cast<uint32_t>(relative_time)) << 32 |
+           static_cast<uint32_t>(node + 1)) {}
+  int64_t f() const { return static_cast<int64_t>(hi >> 32); }
+  int32_t node() const { return static_cast<int32_t>(lo & 0xFFFFFFFFu) - 1; }
+  bool operator>(const OpenKey& o) const { return hi != o.hi ? hi > o.hi : lo > o.lo; }
+};
+
+struct Node;
+std::vector<Node>& node_list();
+
+std::vector<OpenKey>& open_list() {
+  static thread_local std::vector<OpenKey> list;
+  return list;
+}
+
 struct Node {
   int64_t time;  ///< arrival: the robot is here at the start of tick `time`
   int64_t from;  ///< the safe interval it arrived in: [from, until]
@@ -276,6 +299,11 @@ struct Node {
   Step step;
   int32_t on_grid = 0;  ///< ticks spent on the grid so far: the tie-breaking cost
 };
+
+std::vector<Node>& node_list() {
+  static thread_local std::vector<Node> list;
+  return list;
+}
 
 // Safe-interval path planning (Phillips and Likhachev, 2011) over (cell or
 // reservoir, safe interval, acted yet): a state is reached at the earliest
@@ -332,7 +360,7 @@ class Search {
                                  int64_t end_before = std::numeric_limits<int64_t>::max()) {
     nodes_.clear();
     seen_.clear();
-    open_ = {};
+    open_.clear();
     t0_ = start;
     end_before_ = end_before;
     scratch_.begin(g_.cells());
@@ -348,8 +376,11 @@ class Search {
     }
     int64_t expansions = 0;
     while (!open_.empty()) {
-      const auto [f, on_grid, neg_time, id] = open_.top();
-      open_.pop();
+      std::pop_heap(open_.begin(), open_.end(), std::greater<>());
+      const OpenKey top = open_.back();
+      open_.pop_back();
+      const int64_t f = top.f();
+      const int32_t id = top.node();
       // Every trip left ends at f or later: none beats the bound.
       if (f + t0_ >= end_before) return std::nullopt;
       if (id == kEntries) {
@@ -424,6 +455,12 @@ class Search {
   // Costs are lexicographic: the time the robot is back first, then the
   // ticks it spends on the grid, so that it waits in the reservoir, where it
   // blocks nobody, rather than on a cell.
+  void open(int64_t f, int32_t on_grid, int64_t time, int32_t node) {
+    if (f >= (int64_t{1} << 31) || time - t0_ >= (int64_t{1} << 31))
+      throw std::logic_error("trip search: more than 2^31 ticks ahead");
+    open_.emplace_back(f, on_grid, time - t0_, node);
+    std::push_heap(open_.begin(), open_.end(), std::greater<>());
+  }
   void push(Node n) {
     if (n.parent >= 0) {
       const Node& p = nodes_[n.parent];
@@ -433,6 +470,7 @@ class Search {
     // bound, the state need not be kept at all.
     const int64_t h = heuristic(n.cell, height_of(n), n.acted, n.time);
     if (h >= RelaxedDistances::kUnreachable) return;  // no way on from here, on any heights
+    if (promised_ && !n.acted && too_late(n)) return;
     const int64_t f = (n.time - t0_) + h;
     if (f + t0_ >= end_before_) return;
     auto [b, fresh] = seen_.find_or_insert(key(n));
@@ -441,7 +479,18 @@ class Search {
     b->time = n.time;
     b->on_grid = n.on_grid;
     nodes_.push_back(n);
-    open_.emplace(f, n.on_grid, -n.time, static_cast<int32_t>(nodes_.size() - 1));
+    open(f, n.on_grid, n.time, static_cast<int32_t>(nodes_.size() - 1));
+  }
+  // True if the robot cannot be where it acts from by the promised tick: a
+  // move changes the height by at most one and the row or column by one.
+  // A trip that cannot keep its promise then fails without searching the
+  // states it would reach too late.
+  bool too_late(const Node& n) const {
+    if (n.cell == kOff) return n.time > action_from_;
+    const int64_t man =
+        std::abs(g_.row(n.cell) - g_.row(req_.cell)) + std::abs(g_.col(n.cell) - g_.col(req_.cell));
+    const int64_t climb = std::abs(height_of(n) - stand_height_);
+    return n.time + std::max<int64_t>(man - 1, climb) > action_from_;
   }
   // The earliest tick >= `tick` at which the robot, standing at
   // `stand_height`, may do its block action: the target is at its final
@@ -456,8 +505,13 @@ class Search {
   template <typename Legal>
   void step_into(int32_t id, const Node& n, int32_t to, Step step, int64_t earliest, int64_t until,
                  Legal legal) {
-    for (const Interval& iv : intervals(to)) {
-      if (iv.to < earliest + 1) continue;
+    const std::vector<Interval>& ivs = intervals(to);
+    // Intervals are disjoint and in order: skip those over before
+    // earliest + 1 at once, as a lane's cells have one per robot passing.
+    for (auto it = std::partition_point(ivs.begin(), ivs.end(),
+                                        [&](const Interval& iv) { return iv.to < earliest + 1; });
+         it != ivs.end(); ++it) {
+      const Interval& iv = *it;
       if (iv.from > until + 1) break;
       const int64_t tick = std::max(earliest, iv.from - 1);
       if (tick > until || !legal(iv.height + own_delta(to, n.acted), tick)) continue;
@@ -508,7 +562,7 @@ class Search {
       return;
     const int64_t t = nodes_[entry_parent_].time;
     const int64_t f = (t + 1 - t0_) + entries_[entry_next_].first;
-    if (f + t0_ < end_before_) open_.emplace(f, 0, -(t + 1), kEntries);
+    if (f + t0_ < end_before_) open(f, 0, t + 1, kEntries);
   }
   void expand_entries() {
     const Node n = nodes_[entry_parent_];
@@ -566,7 +620,7 @@ class Search {
   int64_t action_from_ = 0;
   int64_t end_before_ = std::numeric_limits<int64_t>::max();
   int64_t t0_ = 0;
-  std::vector<Node> nodes_;
+  std::vector<Node>& nodes_ = node_list();
   std::vector<std::pair<int64_t, int32_t>> entries_;  // (least f from there, boundary cell)
   static constexpr int32_t kEntries = -1;             // the open entry for the entries not made
   size_t entry_next_ = 0;
@@ -574,8 +628,7 @@ class Search {
   IntervalCache& scratch_ = interval_cache();
   const RelaxedDistances* relaxed_ = nullptr;  // none for an action from the reservoir side
   SeenTable& seen_ = seen_table();
-  using Entry = std::tuple<int64_t, int32_t, int64_t, int32_t>;  // f, on_grid, -time, node
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  std::vector<OpenKey>& open_ = open_list();  // a min-heap
 };
 
 // Safe-interval search reaches every state as early as possible, so a trip
