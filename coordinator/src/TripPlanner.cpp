@@ -364,6 +364,25 @@ class Search {
     t0_ = start;
     end_before_ = end_before;
     scratch_.begin(g_.cells());
+    back_from_ = action_from_ + (outside_ok_ ? 1 : 1 + out_after_);
+    if (!outside_ok_ && !req_.evacuate()) {
+      // The robot acts standing on a neighbour at its height, through the
+      // tick of the action and the tick after, in one safe interval there,
+      // and then still has to get off the grid from there: where the robot
+      // before it stands on the way, the target's last use alone bounded a
+      // trip by 10 ticks too few and the search widened over all of them.
+      back_from_ = kForever;
+      int32_t nb[4];
+      for (int i = 0, k = g_.neighbours(req_.cell, nb); i < k; ++i)
+        for (const Interval& iv : intervals(nb[i])) {
+          if (promised_ && iv.from > action_from_) break;
+          const int64_t tick = std::max(action_from_, iv.from);
+          if (iv.height == stand_height_ && tick < iv.to) {
+            back_from_ = std::min(back_from_, tick + 1 + heuristic_after(nb[i], stand_height_));
+            break;
+          }
+        }
+    }
     if (req_.evacuate()) {
       // The robot stands on its cell now; it has that cell until someone
       // else is promised it, or must leave at once.
@@ -418,13 +437,13 @@ class Search {
   // Ticks still needed at least, from `cell` at height `h`: every move
   // changes the height by at most one, and the exit is at height <= 1.
   // Consistent, since a move changes each term by at most one.
-  // Before the action, also: it cannot happen before action_from_, and
-  // leaving from where it happens takes out_after_ ticks (none from the
-  // reservoir side). That term falls by one per tick, so it is consistent
-  // too, and it keeps the search from wandering while the target is busy.
+  // Before the action, also: the robot cannot be back before back_from_
+  // (the earliest it can act, from where, and its way off from there).
+  // That term falls by one per tick, so it is consistent too, and it keeps
+  // the search from wandering while the target or its neighbours are busy.
   int64_t heuristic(int32_t cell, int32_t h, bool acted, int64_t time) const {
     if (acted) return heuristic_after(cell, h);
-    const int64_t wait = action_from_ - time + (outside_ok_ ? 1 : 1 + out_after_);
+    const int64_t wait = back_from_ - time;
     return std::max(wait, heuristic_before(cell, h));
   }
   int64_t heuristic_after(int32_t cell, int32_t h) const {
@@ -618,6 +637,7 @@ class Search {
   int32_t stand_height_ = 0;
   int64_t out_after_ = 0;
   int64_t action_from_ = 0;
+  int64_t back_from_ = 0;  // no trip is back before this time (see run)
   int64_t end_before_ = std::numeric_limits<int64_t>::max();
   int64_t t0_ = 0;
   std::vector<Node>& nodes_ = node_list();
