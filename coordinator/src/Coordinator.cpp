@@ -635,18 +635,30 @@ void Coordinator::assign(int32_t robot) {
     stats_.idle_ticks++;
     return;
   }
-  size_t best = 0;
-  PlannedTrip best_trip = plan_for(robot, candidates[0]);
+  // The trip that ends first wins, ties going to the more urgent task.
+  // Candidates are searched shortest conceivable trip first, so that the
+  // best is likely found first and bounds the searches of the others: a
+  // search only looks for a trip that would win, stops once none can, and
+  // is not even set up (its bounds cost a breadth-first search of the
+  // grid) if the shortest conceivable trip could not. Each search finds the
+  // same trip as without a bound, so the choice is the same in any order.
+  auto min_ticks = [&](size_t i) {
+    return graph_.trips[graph_.tasks[candidates[i]].first_trip + tasks_[candidates[i]].next_trip]
+        .min_ticks;
+  };
+  std::vector<size_t> order(candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return min_ticks(a) < min_ticks(b); });
+  size_t best = order[0];
+  PlannedTrip best_trip = plan_for(robot, candidates[best]);
   stats_.expansions += best_trip.expansions;
-  for (size_t i = 1; i < candidates.size(); ++i) {
-    // Only a trip that ends sooner matters, so the search stops once none
-    // can, and is not even set up (its bounds cost a breadth-first search
-    // of the grid) if the shortest conceivable trip could not.
-    const planner::Trip& next =
-        graph_.trips[graph_.tasks[candidates[i]].first_trip + tasks_[candidates[i]].next_trip];
-    if (now_ + next.min_ticks >= best_trip.end) continue;
-    auto trip =
-        plan_trip(table_, request(robot, candidates[i]), options_.max_expansions, best_trip.end);
+  for (size_t j = 1; j < order.size(); ++j) {
+    const size_t i = order[j];
+    // A more urgent task wins a tie too.
+    const int64_t bound = best_trip.end + (i < best ? 1 : 0);
+    if (now_ + min_ticks(i) >= bound) continue;
+    auto trip = plan_trip(table_, request(robot, candidates[i]), options_.max_expansions, bound);
     if (trip) {
       stats_.expansions += trip->expansions;
       best = i;
