@@ -408,7 +408,7 @@ int run_sim(SimArgs args, bool tree_given) {
                   "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
                   "critical_path={} "
                   "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} "
-                  "overtakes={} trains={} train_trips={} order={} "
+                  "overtakes={} trains={} train_trips={} idle_ticks={} order={} "
                   "candidates={} "
                   "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
                   res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
@@ -416,7 +416,7 @@ int run_sim(SimArgs args, bool tree_given) {
                   solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
                   res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
                   res.stats.quiet_waits, res.stats.convoys, res.stats.retreats, res.stats.overtakes,
-                  res.stats.trains, res.stats.train_trips,
+                  res.stats.trains, res.stats.train_trips, res.stats.idle_ticks,
                   res.order == sim::TaskOrder::Layers ? "layers" : "urgency", res.candidates,
                   res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
       args.json);
