@@ -298,6 +298,7 @@ struct Node {
   int8_t acted;
   Step step;
   int32_t on_grid = 0;  ///< ticks spent on the grid so far: the tie-breaking cost
+  int32_t height = -1;  ///< the robot's height there, if known when made
 };
 
 std::vector<Node>& node_list() {
@@ -453,14 +454,14 @@ class Search {
   }
   int64_t heuristic_before(int32_t cell, int32_t h) const {
     if (cell == kOff) return outside_ok_ ? 1 : min_in_ + 1 + out_after_;
-    const int64_t out = heuristic_after(cell, h);
     const int64_t man =
         std::abs(g_.row(cell) - g_.row(req_.cell)) + std::abs(g_.col(cell) - g_.col(req_.cell));
     int64_t rest = std::max<int64_t>({man - 1, std::abs(h - stand_height_), 0}) + 1 + out_after_;
-    if (outside_ok_) rest = std::min(rest, out + 1);
+    if (outside_ok_) rest = std::min(rest, heuristic_after(cell, h) + 1);
     return std::max<int64_t>(rest, relaxed_ ? relaxed_->before(cell, h) : 0);
   }
   int32_t height_of(const Node& n) const {
+    if (n.height >= 0) return n.height;
     return n.cell == kOff ? 0 : t_.height(n.cell, n.time) + own_delta(n.cell, n.acted);
   }
   // A state is a cell's safe interval (told apart by its start) and whether
@@ -487,7 +488,8 @@ class Search {
     }
     // A trip through this state ends at f or later: if that cannot beat the
     // bound, the state need not be kept at all.
-    const int64_t h = heuristic(n.cell, height_of(n), n.acted, n.time);
+    n.height = height_of(n);
+    const int64_t h = heuristic(n.cell, n.height, n.acted, n.time);
     if (h >= RelaxedDistances::kUnreachable) return;  // no way on from here, on any heights
     if (promised_ && !n.acted && too_late(n)) return;
     const int64_t f = (n.time - t0_) + h;
@@ -508,7 +510,7 @@ class Search {
     if (n.cell == kOff) return n.time > action_from_;
     const int64_t man =
         std::abs(g_.row(n.cell) - g_.row(req_.cell)) + std::abs(g_.col(n.cell) - g_.col(req_.cell));
-    const int64_t climb = std::abs(height_of(n) - stand_height_);
+    const int64_t climb = std::abs(n.height - stand_height_);
     return n.time + std::max<int64_t>(man - 1, climb) > action_from_;
   }
   // The earliest tick >= `tick` at which the robot, standing at
@@ -533,8 +535,10 @@ class Search {
       const Interval& iv = *it;
       if (iv.from > until + 1) break;
       const int64_t tick = std::max(earliest, iv.from - 1);
-      if (tick > until || !legal(iv.height + own_delta(to, n.acted), tick)) continue;
-      push(Node{tick + 1, iv.from, iv.to, to, id, n.acted, step});
+      // A cell's height is fixed through each of its safe intervals.
+      const int32_t height = iv.height + own_delta(to, n.acted);
+      if (tick > until || !legal(height, tick)) continue;
+      push(Node{tick + 1, iv.from, iv.to, to, id, n.acted, step, 0, height});
     }
   }
   void expand(int32_t id, const Node& n) {
@@ -563,7 +567,9 @@ class Search {
       const int32_t b = nb[i];
       step_into(id, n, b, Step::Move, t, n.until, [&](int32_t h, int64_t tick) {
         if (std::abs(h - here) > 1) return false;
-        // Swapping places with whoever leaves b for this cell?
+        // Swapping places with whoever leaves b for this cell? Nobody else
+        // can come here while this cell's safe interval lasts.
+        if (tick + 1 <= n.until) return true;
         const int32_t o = t_.occupant(b, tick);
         return o == kNobody || o == req_.robot || t_.occupant(n.cell, tick + 1) != o;
       });
