@@ -505,9 +505,11 @@ class Search {
   // True if the robot cannot be where it acts from by the promised tick: a
   // move changes the height by at most one and the row or column by one.
   // A trip that cannot keep its promise then fails without searching the
-  // states it would reach too late.
+  // states it would reach too late. (From the reservoir side it acts
+  // off the grid, where the walk to the target does not bound it.)
   bool too_late(const Node& n) const {
     if (n.cell == kOff) return n.time > action_from_;
+    if (outside_ok_) return false;
     const int64_t man =
         std::abs(g_.row(n.cell) - g_.row(req_.cell)) + std::abs(g_.col(n.cell) - g_.col(req_.cell));
     const int64_t climb = std::abs(n.height - stand_height_);
