@@ -34,9 +34,18 @@ int64_t best_tree_operations(const HeightMap& input) {
   return best;
 }
 
+// Tests judge the answer, not the speed: the expansion budget bounds the
+// search, and the wall-clock one is made long enough that a loaded machine
+// (ASan, parallel tests) cannot turn an optimum into "out of budget" (the
+// 3x3 cube took 6 s alone and over 30 s beside a CI run).
+ExactOptions patient(ExactOptions options) {
+  options.time_limit_seconds = std::max(options.time_limit_seconds, 600.0);
+  return options;
+}
+
 /// Solves, and checks everything an Optimal result promises.
 ExactResult solve_and_check(const HeightMap& input, const ExactOptions& options = {}) {
-  ExactResult r = solve_optimal(input, options);
+  ExactResult r = solve_optimal(input, patient(options));
   EXPECT_EQ(r.status, ExactStatus::Optimal) << r.message;
   if (r.status != ExactStatus::Optimal) return r;
   const Plan& plan = r.plan;
