@@ -298,10 +298,8 @@ std::string write_trimmed_plan(const std::string& input, const std::string& tree
       throw InputError("--tree", "a plan file has its tree already; give a structure instead");
     plan = sim::read_checked_plan(input, true);
   } else {
-    plan = planner::make_plan(read_structure(input),
-                              {.tree = tree_kind(tree.empty() ? "rmst" : tree), .trim = true});
-    const auto verdict = sim::check_plan(plan);
-    if (!verdict.ok()) throw std::logic_error("the trimmed plan is illegal: " + verdict.message());
+    plan = sim::make_checked_plan(read_structure(input),
+                                  {.tree = tree_kind(tree.empty() ? "rmst" : tree), .trim = true});
   }
   const std::string path = (std::filesystem::temp_directory_path() /
                             fmt::format("termes-launch-{}-trimmed.json", ::getpid()))
@@ -358,13 +356,7 @@ int run_sim(SimArgs args, bool tree_given) {
     } else {
       planner::PlannerOptions po = args.planner;
       po.tree = tree_kind(args.tree);
-      plan = planner::make_plan(input, po);
-      const auto verdict = sim::check_plan(plan);
-      if (!verdict.ok()) {
-        fmt::print(stderr, "termes: internal error: the {} plan is illegal: {}\n", args.tree,
-                   verdict.message());
-        return 3;
-      }
+      plan = sim::make_checked_plan(input, po);
     }
   }
   if (plan.actions.end() != std::find_if(plan.actions.begin(), plan.actions.end(),

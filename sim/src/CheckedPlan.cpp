@@ -20,4 +20,12 @@ Plan read_checked_plan(const std::string& path, bool trim) {
   return plan;
 }
 
+Plan make_checked_plan(const HeightMap& structure, const planner::PlannerOptions& options) {
+  Plan plan = planner::make_plan(structure, options);
+  const auto verdict = check_plan(plan);
+  if (!verdict.ok())
+    throw std::logic_error("the " + plan.tree + " plan is illegal: " + verdict.message());
+  return plan;
+}
+
 }  // namespace termes::sim

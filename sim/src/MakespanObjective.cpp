@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "termes/planner/TreeKind.hpp"
+#include "termes/sim/CheckedPlan.hpp"
 
 namespace termes::sim {
 
@@ -26,7 +27,7 @@ Plan plan_for_makespan(const HeightMap& input, const planner::PlannerOptions& ba
     planner::PlannerOptions options = base;
     options.tree = kind;
     if (kind == planner::TreeKind::Search) options.search.seed = seed++;
-    Plan plan = planner::make_plan(input, options);
+    Plan plan = make_checked_plan(input, options);
     const SimResult result = simulate(plan, sim);
     const int64_t makespan = result.schedule.makespan;
     if (trials) trials->push_back({plan.tree, plan.operations(), makespan, result.lower_bound});

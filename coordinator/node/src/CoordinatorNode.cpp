@@ -72,11 +72,7 @@ Plan load_plan(const CoordinatorNodeOptions& o) {
   } else {
     const auto kind = planner::parse_tree_kind(o.tree);
     if (!kind) throw InputError("--tree", fmt::format("unknown tree \"{}\"", o.tree));
-    plan = planner::make_plan(read_structure(o.input), {.tree = *kind});
-    const auto verdict = sim::check_plan(plan);
-    if (!verdict.ok())
-      throw Stop{kExitInternal, fmt::format("internal error: the {} plan is illegal: {}", o.tree,
-                                            verdict.message())};
+    plan = sim::make_checked_plan(read_structure(o.input), {.tree = *kind});
   }
   for (const Action& a : plan.actions)
     if (a.carry) throw InputError(o.input, "plans with carried blocks (--reuse) are single-robot");
@@ -1179,6 +1175,9 @@ int run_coordinator(const CoordinatorNodeOptions& options) {
     return kExitBadInput;
   } catch (const dds::DdsError& e) {
     fmt::print(stderr, "termes coordinator: {}\n", e.what());
+    return kExitInternal;
+  } catch (const std::logic_error& e) {  // a bug of ours, such as an illegal plan
+    fmt::print(stderr, "termes coordinator: internal error: {}\n", e.what());
     return kExitInternal;
   }
 }

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "termes/core/Plan.hpp"
+#include "termes/planner/Planner.hpp"
 
 namespace termes::sim {
 
@@ -11,5 +12,11 @@ namespace termes::sim {
 /// result there is ours (std::logic_error). The command line and the
 /// coordinator node both load plan files through this.
 Plan read_checked_plan(const std::string& path, bool trim = false);
+
+/// The plan of `structure` under `options` (planner::make_plan), judged by
+/// the plan checker: an illegal one is a bug of ours (std::logic_error
+/// naming the tree). Every command that plans a structure to run it goes
+/// through this.
+Plan make_checked_plan(const HeightMap& structure, const planner::PlannerOptions& options);
 
 }  // namespace termes::sim
