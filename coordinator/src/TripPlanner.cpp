@@ -281,9 +281,6 @@ struct OpenKey {
   bool operator>(const OpenKey& o) const { return hi != o.hi ? hi > o.hi : lo > o.lo; }
 };
 
-struct Node;
-std::vector<Node>& node_list();
-
 std::vector<OpenKey>& open_list() {
   static thread_local std::vector<OpenKey> list;
   return list;
