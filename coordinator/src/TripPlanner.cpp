@@ -478,7 +478,10 @@ class Search {
     open_.emplace_back(f, on_grid, time - t0_, node);
     std::push_heap(open_.begin(), open_.end(), std::greater<>());
   }
-  void push(Node n) {
+  // Always inlined: a Node passed by value through memory, built field by
+  // field and read back in 16-byte words, stalled store forwarding on every
+  // push (measured: the two hottest instructions of the search).
+  [[gnu::always_inline]] void push(Node n) {
     if (n.parent >= 0) {
       const Node& p = nodes_[n.parent];
       n.on_grid = p.on_grid + (p.cell != kOff ? static_cast<int32_t>(n.time - p.time) : 0);
