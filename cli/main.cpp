@@ -81,22 +81,6 @@ void print_summary(std::ostream& out, const std::string& line, bool json) {
   out << obj << "}\n";
 }
 
-std::string tree_names() {
-  std::string s;
-  for (auto k : planner::all_tree_kinds())
-    s += (s.empty() ? "" : ", ") + std::string(planner::tree_name(k));
-  return s + ", " + std::string(planner::tree_name(planner::TreeKind::Search));
-}
-
-/// The tree strategy called `name` (--tree), or an InputError listing them.
-planner::TreeKind tree_kind(const std::string& name) {
-  const auto kind = planner::parse_tree_kind(name);
-  if (!kind)
-    throw InputError("--tree",
-                     fmt::format("unknown tree \"{}\"; choose one of {}", name, tree_names()));
-  return *kind;
-}
-
 std::string self_path(const char* argv0) {
   std::error_code ec;
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -118,7 +102,7 @@ struct PlanArgs {
 };
 
 int run_plan(const PlanArgs& args) {
-  const planner::TreeKind kind = tree_kind(args.tree);
+  const planner::TreeKind kind = planner::tree_kind_or_throw(args.tree);
   const HeightMap input = read_structure(args.input);
   planner::PlannerOptions options = args.options;
   options.tree = kind;
@@ -298,8 +282,9 @@ std::string write_trimmed_plan(const std::string& input, const std::string& tree
       throw InputError("--tree", "a plan file has its tree already; give a structure instead");
     plan = sim::read_checked_plan(input, true);
   } else {
-    plan = sim::make_checked_plan(read_structure(input),
-                                  {.tree = tree_kind(tree.empty() ? "rmst" : tree), .trim = true});
+    plan = sim::make_checked_plan(
+        read_structure(input),
+        {.tree = planner::tree_kind_or_throw(tree.empty() ? "rmst" : tree), .trim = true});
   }
   const std::string path = (std::filesystem::temp_directory_path() /
                             fmt::format("termes-launch-{}-trimmed.json", ::getpid()))
@@ -355,13 +340,11 @@ int run_sim(SimArgs args, bool tree_given) {
       plan = sim::plan_for_makespan(input, args.planner, args.options, &trials);
     } else {
       planner::PlannerOptions po = args.planner;
-      po.tree = tree_kind(args.tree);
+      po.tree = planner::tree_kind_or_throw(args.tree);
       plan = sim::make_checked_plan(input, po);
     }
   }
-  if (plan.actions.end() != std::find_if(plan.actions.begin(), plan.actions.end(),
-                                         [](const Action& a) { return a.carry; }))
-    throw InputError(args.input, "plans with carried blocks (--reuse) are single-robot");
+  sim::require_team_plan(plan, args.input);
 
   sim::SimResult res;
   try {
@@ -480,7 +463,7 @@ int main(int argc, char** argv) {
   auto* plan = app.add_subcommand("plan", "Plan a structure and print one summary line");
   plan->add_option("input", plan_args.input, "Structure file (rows of heights; '-' = stdin)")
       ->required();
-  plan->add_option("--tree", plan_args.tree, "Spanning tree strategy: " + tree_names())
+  plan->add_option("--tree", plan_args.tree, "Spanning tree strategy: " + planner::tree_names())
       ->capture_default_str();
   plan->add_option("-o,--output", plan_args.output,
                    "Write the termes-plan/1 JSON here ('-' = stdout)");
@@ -539,9 +522,9 @@ int main(int argc, char** argv) {
   simc->add_option("-k,--robots", sim_args.robots, "Robots at the start")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  auto* sim_tree =
-      simc->add_option("--tree", sim_args.tree, "Tree strategy for a structure: " + tree_names())
-          ->capture_default_str();
+  auto* sim_tree = simc->add_option("--tree", sim_args.tree,
+                                    "Tree strategy for a structure: " + planner::tree_names())
+                       ->capture_default_str();
   simc->add_option("--objective", sim_args.objective,
                    "ops: the --tree plan; makespan: try every tree, keep the fastest team")
       ->check(CLI::IsMember({"ops", "makespan"}))
@@ -696,7 +679,9 @@ int main(int argc, char** argv) {
       "coordinator", "Drive a build over DDS: assignments out, results in (deploy/FLEET.md)");
   coordc->add_option("input", coord_options.input, "Structure file, or a termes-plan/1 file")
       ->required();
-  coordc->add_option("--tree", coord_options.tree, "Tree strategy for a structure: " + tree_names())
+  coordc
+      ->add_option("--tree", coord_options.tree,
+                   "Tree strategy for a structure: " + planner::tree_names())
       ->capture_default_str();
   coordc->add_option("--task-size", coord_options.tasks.max_trips_per_task, "Most trips per task")
       ->check(CLI::Range(1, 1 << 20))

@@ -2,6 +2,10 @@
 
 #include <array>
 
+#include <fmt/format.h>
+
+#include "termes/core/InputError.hpp"
+
 namespace termes::planner {
 
 namespace {
@@ -31,5 +35,19 @@ std::optional<TreeKind> parse_tree_kind(std::string_view name) {
 }
 
 std::span<const TreeKind> all_tree_kinds() { return kKinds; }
+
+std::string tree_names() {
+  std::string s;
+  for (TreeKind k : kKinds) s += std::string(tree_name(k)) + ", ";
+  return s + std::string(tree_name(TreeKind::Search));
+}
+
+TreeKind tree_kind_or_throw(std::string_view name) {
+  const auto kind = parse_tree_kind(name);
+  if (!kind)
+    throw InputError("--tree",
+                     fmt::format("unknown tree \"{}\"; choose one of {}", name, tree_names()));
+  return *kind;
+}
 
 }  // namespace termes::planner

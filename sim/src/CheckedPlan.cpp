@@ -28,4 +28,9 @@ Plan make_checked_plan(const HeightMap& structure, const planner::PlannerOptions
   return plan;
 }
 
+void require_team_plan(const Plan& plan, const std::string& source) {
+  for (const Action& a : plan.actions)
+    if (a.carry) throw InputError(source, "plans with carried blocks (--reuse) are single-robot");
+}
+
 }  // namespace termes::sim

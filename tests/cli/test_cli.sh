@@ -310,6 +310,10 @@ run plan "$DATA/eiffel.txt" --reuse -o "$TMP/reuse.json"
 check "--reuse reports trips and distance" grep -q '^reuse: carried=[0-9]* trips=[0-9]*->[0-9]* distance=' "$TMP/out"
 run check "$TMP/reuse.json"
 check "a plan with carried blocks passes check" [ "$rc" -eq 0 ]
+expect_bad_input "sim refuses a plan with carried blocks" sim "$TMP/reuse.json" -- \
+  'reuse.json: plans with carried blocks (--reuse) are single-robot'
+expect_bad_input "sim names every tree for an unknown --tree" sim "$GIZA" --tree no-such-tree -- \
+  'unknown tree "no-such-tree"; choose one of tbt, rbr, rbr-last, cbc, cbc-last, mst, rmst, search'
 run plan "$DATA/eiffel.txt" --trim -o "$TMP/trim.json"
 check "--trim cuts Eiffel's 29x29 workspace to what the rmst ramps use" grep -q 'operations=389 .*workspace=18x9 ' "$TMP/out"
 run check "$TMP/trim.json"

@@ -70,12 +70,10 @@ Plan load_plan(const CoordinatorNodeOptions& o) {
   if (is_plan_file(o.input)) {
     plan = sim::read_checked_plan(o.input);
   } else {
-    const auto kind = planner::parse_tree_kind(o.tree);
-    if (!kind) throw InputError("--tree", fmt::format("unknown tree \"{}\"", o.tree));
-    plan = sim::make_checked_plan(read_structure(o.input), {.tree = *kind});
+    plan = sim::make_checked_plan(read_structure(o.input),
+                                  {.tree = planner::tree_kind_or_throw(o.tree)});
   }
-  for (const Action& a : plan.actions)
-    if (a.carry) throw InputError(o.input, "plans with carried blocks (--reuse) are single-robot");
+  sim::require_team_plan(plan, o.input);
   return plan;
 }
 

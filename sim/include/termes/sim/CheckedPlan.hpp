@@ -19,4 +19,9 @@ Plan read_checked_plan(const std::string& path, bool trim = false);
 /// through this.
 Plan make_checked_plan(const HeightMap& structure, const planner::PlannerOptions& options);
 
+/// Refuses, as the user's error naming `source`, a plan that carries
+/// blocks from one action to the next (--reuse): the task graph gives every
+/// action a trip of its own, so such plans are single-robot.
+void require_team_plan(const Plan& plan, const std::string& source);
+
 }  // namespace termes::sim
