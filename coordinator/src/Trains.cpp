@@ -148,10 +148,15 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
         if (ok) table_.reserve_position(reqs[i].robot, stand, t);
       }
     }
+    // The trips in the order their blocks come, each planned around the
+    // ones acting before it. The trip planner waits in the reservoir as long
+    // as it can, so a trip planned first arrives just in time: were it the
+    // deepest robot's, those acting before it, which must be in the lane
+    // behind it by then, could not get in (Eiffel, searched tree, 8 robots:
+    // 1431 ticks against 1438, and 1386 with train_wait 10 against 1419).
     std::vector<PlannedTrip> trips(m);
     int64_t ends = 0;
-    for (size_t d = 0; d < m && ok; ++d) {
-      const size_t i = depth(d);
+    for (size_t i = 0; i < m && ok; ++i) {
       table_.release(reqs[i].robot, reqs[i].earliest);
       auto t = plan_trip(table_, reqs[i], options_.convoy_max_expansions, kNoEnd);
       stats_.expansions += t ? t->expansions : 0;

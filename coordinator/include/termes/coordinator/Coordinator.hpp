@@ -73,8 +73,11 @@ struct CoordinatorOptions {
   /// Fewest and most blocks in a train.
   int32_t train_min = 2;
   int32_t train_max = 8;
-  /// Most ticks a train's first block may come later than on its own trip.
-  int32_t train_wait = 4;
+  /// Most ticks a train's first block may come later than on its own trip:
+  /// the robots for the later blocks must be in the lane before it. 10
+  /// against 4: Table 2 with rmst plans at K = 1 to 16, 362 ticks fewer in
+  /// sum (Eiffel with 8 robots 2145 to 2026), none more than 26 longer.
+  int32_t train_wait = 10;
   /// Robots still out on a trip join a train if back within this many ticks.
   int32_t train_horizon = 16;
 };
@@ -175,10 +178,11 @@ struct CoordinatorStats {
 /// which trips planned one at a time never give. So when such a chain
 /// becomes ready, robots free now or back within train_horizon ticks take
 /// it together: its blocks are promised two ticks apart, the cells they
-/// are placed from held, and the trips planned deepest in the lane first
-/// (building, the last block's; taking down, the first's, whose robot
-/// steps on onto the cell it freed), each around the ones ahead of it.
-/// A robot still out gets
+/// are placed from held, and the trips planned in the order the blocks
+/// come, each around the ones acting before it: the deepest robot in the
+/// lane (building, the last block's; taking down, the first's, whose robot
+/// steps on onto the cell it freed) must then get in ahead of those, or
+/// the train is not taken. A robot still out gets
 /// its train trip when it is back (Robot::next), and is meanwhile never a
 /// convoy's leader nor overtaken, so its current trip stays as promised.
 /// It is kept if the last block comes sooner than with one trip after the
