@@ -74,9 +74,9 @@ struct CoordinatorOptions {
   int32_t train_min = 2;
   int32_t train_max = 8;
   /// Most ticks a train's first block may come later than on its own trip:
-  /// the robots for the later blocks must be in the lane before it. 10
-  /// against 4: Table 2 with rmst plans at K = 1 to 16, 362 ticks fewer in
-  /// sum (Eiffel with 8 robots 2145 to 2026), none more than 26 longer.
+  /// the robots for the later blocks must be in the lane before it. With
+  /// trips planned in act order, 10 against 4: Table 2 with rmst plans at
+  /// K = 1 to 16, 277 ticks fewer in sum (Eiffel with 8 robots 2088 to 2026).
   int32_t train_wait = 10;
   /// Robots still out on a trip join a train if back within this many ticks.
   int32_t train_horizon = 16;
