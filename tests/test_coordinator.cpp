@@ -844,6 +844,52 @@ TEST(Coordinator, BothRobotsTakeTheDeadEndAsATrain) {
                          "dead end down, train");
 }
 
+// The dead end with a third block, on (1,13), standing on the second:
+// three robots must be up the lane in the reverse of the order they act in.
+Plan dead_end_three_plan() {
+  Plan p = lane_between_walls("dead end, three", 16, 3);
+  HeightMap& start = *p.initial;
+  start(1, 14) = start(1, 15) = 3;
+  start(1, 12) = 1;
+  start(1, 13) = 2;
+  auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
+  for (int c = 1; c <= 14; ++c) p.parent[cell(1, c)] = cell(1, c - 1);
+  std::vector<int32_t> route;
+  for (int c = 0; c <= 10; ++c) route.push_back(cell(1, c));
+  p.add_routed(Op::Add, cell(1, 11), route);
+  route.push_back(cell(1, 11));
+  p.add_routed(Op::Add, cell(1, 12), route);
+  route.push_back(cell(1, 12));
+  p.add_routed(Op::Add, cell(1, 13), route);
+  p.input = start;
+  p.input(1, 11) = 1;
+  p.input(1, 12) = 2;
+  p.input(1, 13) = 3;
+  return p;
+}
+
+TEST(Coordinator, ThreeRobotsTakeTheDeadEndAsOneTrain) {
+  // The trips are planned in the order the blocks come: the first robot's
+  // waits in the reservoir and comes just in time, and the two deeper ones
+  // get up the lane ahead of it. Planned deepest first, the deepest came
+  // just in time and the others could not get in behind it.
+  const Plan plan = dead_end_three_plan();
+  ASSERT_TRUE(sim::check_plan(plan).ok()) << sim::check_plan(plan).message();
+  sim::SimOptions with{.robots = 3};
+  with.coordinator.convoy_leaders = 0;  // trains alone
+  with.coordinator.overtakes = false;
+  sim::SimOptions without = with;
+  without.coordinator.trains = false;
+  const auto a = run_checked(plan, with, "dead end, three, train");
+  const auto b = run_checked(plan, without, "dead end, three, no train");
+  EXPECT_EQ(a.stats.trains, 1);
+  EXPECT_EQ(a.stats.train_trips, 3);
+  // One trip at a time, each robot comes in once the one before is out.
+  EXPECT_LT(a.schedule.makespan + 20, b.schedule.makespan)
+      << a.schedule.makespan << " vs " << b.schedule.makespan;
+  restart_at_every_tick(plan, with, a.schedule.makespan, "dead end, three");
+}
+
 TEST(Coordinator, TripsOvertakeInPairsUpTheEiffelTowersSpiral) {
   // Up the spire, a trip may get ahead of the robots for the two blocks
   // before its own together; every schedule stays legal, and the build is
