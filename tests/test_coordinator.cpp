@@ -847,24 +847,12 @@ TEST(Coordinator, BothRobotsTakeTheDeadEndAsATrain) {
 // The dead end with a third block, on (1,13), standing on the second:
 // three robots must be up the lane in the reverse of the order they act in.
 Plan dead_end_three_plan() {
-  Plan p = lane_between_walls("dead end, three", 16, 3);
-  HeightMap& start = *p.initial;
-  start(1, 14) = start(1, 15) = 3;
-  start(1, 12) = 1;
-  start(1, 13) = 2;
-  auto cell = [&](int r, int c) { return p.workspace.index(r, c); };
-  for (int c = 1; c <= 14; ++c) p.parent[cell(1, c)] = cell(1, c - 1);
-  std::vector<int32_t> route;
-  for (int c = 0; c <= 10; ++c) route.push_back(cell(1, c));
-  p.add_routed(Op::Add, cell(1, 11), route);
-  route.push_back(cell(1, 11));
-  p.add_routed(Op::Add, cell(1, 12), route);
-  route.push_back(cell(1, 12));
-  p.add_routed(Op::Add, cell(1, 13), route);
-  p.input = start;
-  p.input(1, 11) = 1;
-  p.input(1, 12) = 2;
+  Plan p = dead_end_plan();
+  (*p.initial)(1, 13) = 2;
   p.input(1, 13) = 3;
+  std::vector<int32_t> route;
+  for (int c = 0; c <= 12; ++c) route.push_back(p.workspace.index(1, c));
+  p.add_routed(Op::Add, p.workspace.index(1, 13), route);
   return p;
 }
 
