@@ -151,7 +151,7 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
     // The trips in the order their blocks come, each planned around the
     // ones acting before it. The trip planner waits in the reservoir as long
     // as it can, so a trip planned first arrives just in time: were it the
-    // deepest robot's, those acting before it, which must be in the lane
+    // deepest robot's, the robots acting before it, who must be in the lane
     // behind it by then, could not get in (Eiffel, searched tree, 8 robots:
     // 1431 ticks against 1438, and 1386 with train_wait 10 against 1419).
     std::vector<PlannedTrip> trips(m);
