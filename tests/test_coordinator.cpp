@@ -1,6 +1,7 @@
 // The coordinator core and the simulator, judged by the independent
 // schedule checker: every schedule legal, every block placed once, no
 // deadlock, and departures that lose nothing.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "termes/core/StructureFile.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Reconfiguration.hpp"
+#include "termes/planner/TaskGraph.hpp"
 #include "termes/sim/PlanChecker.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
@@ -26,6 +28,57 @@ namespace {
 
 using Kind = sim::TeamChange::Kind;
 
+// Each plan action's tick and robot in the schedule. Actions are matched
+// to the schedule's block events cell by cell, since each cell's actions
+// happen in plan order.
+struct Acted {
+  int64_t tick = -1;
+  int32_t robot = -1;
+};
+std::vector<Acted> acted(const Plan& plan, const Schedule& schedule) {
+  std::vector<std::vector<Acted>> on_cell(plan.workspace.cells());
+  for (const ScheduleEvent& e : schedule.events)
+    if (e.action == RobotAction::Place || e.action == RobotAction::Remove)
+      on_cell[e.cell].push_back({e.tick, e.robot});
+  std::vector<size_t> seen(plan.workspace.cells(), 0);
+  std::vector<Acted> act(plan.actions.size());
+  for (size_t i = 0; i < plan.actions.size(); ++i) {
+    const int32_t c = plan.actions[i].cell;
+    if (seen[c] < on_cell[c].size()) act[i] = on_cell[c][seen[c]++];
+  }
+  return act;
+}
+
+// The first trip of the schedule shorter than its bound (Trip::min_in,
+// min_out, min_ticks), or "" if none.
+std::string trip_bound_violation(const Plan& plan, const planner::TaskGraph& g,
+                                 const Schedule& schedule) {
+  const std::vector<Acted> act = acted(plan, schedule);
+  // Each robot's enter and exit ticks, in order.
+  std::vector<std::vector<int64_t>> enters(schedule.robots), exits(schedule.robots);
+  for (const ScheduleEvent& e : schedule.events) {
+    if (e.action == RobotAction::Enter) enters[e.robot].push_back(e.tick);
+    if (e.action == RobotAction::Exit) exits[e.robot].push_back(e.tick);
+  }
+  for (const planner::Trip& t : g.trips) {
+    const int64_t ta = act[t.action].tick;
+    const int32_t k = act[t.action].robot;
+    if (k < 0) return fmt::format("action {} not in the schedule", t.action);
+    const auto& en = enters[k];
+    const auto& ex = exits[k];
+    // On the grid if its last enter before the act is after its last exit.
+    const auto ei = std::upper_bound(en.begin(), en.end(), ta);
+    const auto xi = std::upper_bound(ex.begin(), ex.end(), ta);
+    const bool on_grid = ei != en.begin() && (xi == ex.begin() || *std::prev(ei) > *std::prev(xi));
+    const int64_t in = on_grid ? ta - *std::prev(ei) : 0;
+    const int64_t out = on_grid ? (xi == ex.end() ? -1 : *xi - ta) : 0;
+    if (in < t.min_in || out < t.min_out || in + 1 + out < t.min_ticks)
+      return fmt::format("action {}: in {} out {} against bounds {} {} {}", t.action, in, out,
+                         t.min_in, t.min_out, t.min_ticks);
+  }
+  return "";
+}
+
 // Simulates, checks, and returns the result; fails the test on any illegality.
 sim::SimResult run_checked(const Plan& plan, sim::SimOptions opts, const std::string& what) {
   sim::SimResult r = sim::simulate(plan, opts);
@@ -34,6 +87,11 @@ sim::SimResult run_checked(const Plan& plan, sim::SimOptions opts, const std::st
   EXPECT_EQ(check.makespan, r.schedule.makespan) << what;
   EXPECT_EQ(check.operations, plan.operations()) << what << ": a block lost or doubled";
   EXPECT_GE(r.schedule.makespan, r.lower_bound) << what << ": the lower bound is not one";
+  if (r.resumptions == 0) {
+    EXPECT_EQ(trip_bound_violation(plan, planner::build_task_graph(plan, opts.tasks), r.schedule),
+              "")
+        << what << ": a trip beat its bound";
+  }
   return r;
 }
 
