@@ -32,6 +32,7 @@
 #include "termes/sim/CheckedPlan.hpp"
 #include "termes/sim/MakespanObjective.hpp"
 #include "termes/sim/PlanChecker.hpp"
+#include "termes/sim/RestartSafety.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
 
@@ -250,6 +251,15 @@ int run_check_schedule(const std::string& path) {
   fmt::print("legal: makespan={} operations={} robots={} events={} start={}\n", result.makespan,
              result.operations, schedule.robots, schedule.events.size(),
              schedule.initial ? "initial" : "empty");
+  // Legal, but would a restart (or a lost robot) at some tick strand a robot?
+  if (const auto s = sim::first_stranding(schedule))
+    fmt::print(
+        "restart-safe: no: at tick {} robot {} stands on ({}, {}) at height {} with no walk "
+        "off the grid on the heights then\n",
+        s->tick, s->robot, schedule.workspace.row(s->cell), schedule.workspace.col(s->cell),
+        s->height);
+  else
+    fmt::print("restart-safe: yes\n");
   return 0;
 }
 
@@ -352,8 +362,10 @@ int run_sim(SimArgs args, bool tree_given) {
   } catch (const std::invalid_argument& e) {  // every robot left with work still to do
     throw InputError("--leave", e.what());
   }
-  std::string checked = "no";
+  std::string checked = "no", restart_safe = "unchecked";
   if (!args.no_check) {
+    // Legal is required; that no restart could strand a robot is reported.
+    restart_safe = sim::first_stranding(res.schedule) ? "no" : "yes";
     const auto verdict = sim::check_schedule(res.schedule);
     if (!verdict.ok()) {
       fmt::print(stderr, "termes: internal error: the schedule is illegal: {}\n",
@@ -379,21 +391,24 @@ int run_sim(SimArgs args, bool tree_given) {
   };
   print_summary(
       out,
-      fmt::format("robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
-                  "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
-                  "critical_path={} "
-                  "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} "
-                  "overtakes={} trains={} train_trips={} idle_ticks={} order={} "
-                  "candidates={} "
-                  "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={}",
-                  res.schedule.robots, plan.tree, res.operations, res.schedule.makespan,
-                  res.lower_bound, ratio(res.schedule.makespan, res.lower_bound), res.uncongested,
-                  solo_makespan, ratio(solo_makespan, res.schedule.makespan), res.plan_ticks,
-                  res.tasks, res.critical_path_ticks, res.stats.reassignments, res.resumptions,
-                  res.stats.quiet_waits, res.stats.convoys, res.stats.retreats, res.stats.overtakes,
-                  res.stats.trains, res.stats.train_trips, res.stats.idle_ticks,
-                  res.order == sim::TaskOrder::Layers ? "layers" : "urgency", res.candidates,
-                  res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked),
+      fmt::format(
+          "robots={} tree={} operations={} makespan={} makespan_lb={} ratio={} "
+          "uncongested={} makespan_1={} speedup={} plan_ticks={} tasks={} "
+          "critical_path={} "
+          "reassignments={} resumptions={} quiet_waits={} convoys={} retreats={} "
+          "overtakes={} trains={} train_trips={} restart_safe_delays={} idle_ticks={} order={} "
+          "candidates={} "
+          "coordinator_ms_per_tick={:.4f} planning_tick_ms_median={:.4f} checked={} "
+          "restart_safe={}",
+          res.schedule.robots, plan.tree, res.operations, res.schedule.makespan, res.lower_bound,
+          ratio(res.schedule.makespan, res.lower_bound), res.uncongested, solo_makespan,
+          ratio(solo_makespan, res.schedule.makespan), res.plan_ticks, res.tasks,
+          res.critical_path_ticks, res.stats.reassignments, res.resumptions, res.stats.quiet_waits,
+          res.stats.convoys, res.stats.retreats, res.stats.overtakes, res.stats.trains,
+          res.stats.train_trips, res.stats.restart_safe_delays, res.stats.idle_ticks,
+          res.order == sim::TaskOrder::Layers ? "layers" : "urgency", res.candidates,
+          res.mean_tick_seconds * 1e3, res.median_planning_tick_seconds * 1e3, checked,
+          restart_safe),
       args.json);
   return 0;
 }

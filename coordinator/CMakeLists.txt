@@ -9,7 +9,7 @@ add_library(termes_coordinator
   src/TripPlanner.cpp)
 add_library(termes::coordinator ALIAS termes_coordinator)
 target_include_directories(termes_coordinator PUBLIC include)
-target_link_libraries(termes_coordinator PUBLIC termes::core termes::planner PRIVATE termes::sim fmt::fmt termes_warnings)
+target_link_libraries(termes_coordinator PUBLIC termes::core termes::planner termes::sim PRIVATE fmt::fmt termes_warnings)
 if(TERMES_WITH_DDS)
   add_subdirectory(node)
 endif()

@@ -3,7 +3,7 @@
 // checker's to judge. A schedule that parses must be within core/Limits.hpp,
 // name only its workspace's cells and robots, keep events in (tick, robot)
 // order, and survive format_schedule unchanged; one the checker passes must
-// end with its target.
+// end with its target, and gets a restart-safety verdict.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,6 +14,7 @@
 #include "termes/core/InputError.hpp"
 #include "termes/core/Limits.hpp"
 #include "termes/core/ScheduleFile.hpp"
+#include "termes/sim/RestartSafety.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 
 namespace {
@@ -97,6 +98,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       FUZZ_CHECK(start.data()[c] + net[static_cast<size_t>(c)] == s.target.data()[c],
                  "a legal schedule builds its target");
     FUZZ_CHECK(verdict.makespan == s.makespan, "a legal schedule's makespan is its own");
+    // Only a legal schedule has a restart-safety verdict: a robot it names
+    // stands inside the workspace, during the schedule.
+    if (const auto stranded = sim::first_stranding(s))
+      FUZZ_CHECK(stranded->robot >= 0 && stranded->robot < s.robots && stranded->cell >= 0 &&
+                     stranded->cell < s.workspace.cells() && stranded->tick >= 1 &&
+                     stranded->tick < s.makespan,
+                 "a stranding names a robot on a cell within the schedule");
   }
   return 0;
 }

@@ -2,6 +2,7 @@
 # core only: it must not know how the planner makes plans.
 add_library(termes_sim
   src/PlanChecker.cpp
+  src/RestartSafety.cpp
   src/ScheduleChecker.cpp
   src/WorldModel.cpp
   src/WorldRules.cpp)

@@ -19,9 +19,11 @@
 #include "termes/planner/Reconfiguration.hpp"
 #include "termes/planner/TaskGraph.hpp"
 #include "termes/sim/PlanChecker.hpp"
+#include "termes/sim/RestartSafety.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
 #include "termes/sim/WorldModel.hpp"
+#include "termes/sim/WorldRules.hpp"
 
 namespace termes {
 namespace {
@@ -87,6 +89,9 @@ sim::SimResult run_checked(const Plan& plan, sim::SimOptions opts, const std::st
   EXPECT_EQ(check.makespan, r.schedule.makespan) << what;
   EXPECT_EQ(check.operations, plan.operations()) << what << ": a block lost or doubled";
   EXPECT_GE(r.schedule.makespan, r.lower_bound) << what << ": the lower bound is not one";
+  if (const auto s = sim::first_stranding(r.schedule))
+    ADD_FAILURE() << what << ": a restart at tick " << s->tick << " would strand robot " << s->robot
+                  << " on cell " << s->cell << " at height " << s->height;
   if (r.resumptions == 0) {
     EXPECT_EQ(trip_bound_violation(plan, planner::build_task_graph(plan, opts.tasks), r.schedule),
               "")
@@ -700,6 +705,24 @@ TEST(Coordinator, ARestartMidConvoyStrandsNobody) {
   EXPECT_EQ(r.resumptions, static_cast<int64_t>(opts.changes.size()));
 }
 
+TEST(Coordinator, NoRestartStrandsARobotWhoseWayBackCountedOnOthersBlocks) {
+  // A trip's way back may step onto blocks that other robots have yet to
+  // place. Before every change to the table was checked for it, these
+  // schedules left a robot, at some tick, where a restart would have found
+  // it with no way down (seed 6, 8 robots: robot 6 on (7, 9) at height 2
+  // from tick 65). Now each schedule is restart-safe, and restarting at
+  // those ticks completes the build.
+  for (uint64_t seed : {6, 7, 10, 11}) {
+    const Plan plan = planner::make_plan(random_structure(8, 8, 9, 0.4, seed),
+                                         {.tree = planner::TreeKind::Rmst, .trim = true});
+    const auto r = run_checked(plan, {.robots = 8}, "seed " + std::to_string(seed));
+    sim::SimOptions opts{.robots = 8};
+    for (int64_t t = 13; t < r.schedule.makespan; t += 26)
+      opts.changes.push_back({t, Kind::Restart});
+    run_checked(plan, opts, "seed " + std::to_string(seed) + ", restarts every 26 ticks");
+  }
+}
+
 TEST(Coordinator, ARestartFreesRobotsParkedBehindOthersOnAWindingRamp) {
   // On a trimmed workspace the ramps wind close to the boundary, so the
   // robot nearest the boundary can be the one behind another in its lane.
@@ -722,42 +745,66 @@ TEST(Coordinator, ARestartFreesRobotsParkedBehindOthersOnAWindingRamp) {
 namespace termes {
 namespace {
 
-TEST(Reservations, HeightsBetweenHoldWhateverPromisesAreKept) {
-  // A convoy leader's way back must stay walkable if some promised blocks
-  // never come (a restart drops them all), so the span must hold the
-  // height of every subset of the changes in the window, at every time in
-  // it: checked by enumerating the subsets.
-  int64_t windows = 0, wider = 0;
-  for (uint64_t seed = 1; seed <= 12; ++seed) {
+TEST(Reservations, FirstStrandingIsTheFirstTimeSomeoneCannotWalkOff) {
+  // Against brute force: at each time in turn, the heights then, every
+  // cell's occupant, and a breadth-first search from the boundary.
+  auto brute = [](const coordinator::Reservations& table) -> std::optional<int64_t> {
+    const Grid& g = table.grid();
+    for (int64_t t = 0; t <= table.quiet_from(); ++t) {
+      HeightMap h(g.rows, g.cols);
+      for (int32_t c = 0; c < g.cells(); ++c) h.data()[c] = table.height(c, t);
+      const std::vector<bool> reach = sim::reachable_cells(g, h.data());
+      for (int32_t c = 0; c < g.cells(); ++c)
+        if (table.occupant(c, t) != coordinator::kNobody && !reach[static_cast<size_t>(c)])
+          return t;
+    }
+    return std::nullopt;
+  };
+  int64_t stranded = 0, safe = 0;
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
     SplitMix64 rng(seed);
     const coordinator::Reservations table = random_promises(seed, rng);
-    const Grid& g = table.grid();
-    const int64_t horizon = table.quiet_from() + 2;
-    for (int32_t c = 0; c < g.cells(); ++c)
-      for (int64_t from = 0; from <= horizon; from += 3)
-        for (int64_t to = from; to <= horizon; to += 5) {
-          std::vector<int32_t> deltas;
-          for (int64_t u = from; u < to; ++u)
-            if (const int32_t d = table.height(c, u + 1) - table.height(c, u); d != 0)
-              deltas.push_back(d);
-          ASSERT_LT(deltas.size(), 20U);
-          const int32_t start = table.height(c, from);
-          int32_t lo = start, hi = start;
-          for (uint32_t subset = 0; subset < (1U << deltas.size()); ++subset) {
-            int32_t h = start;
-            for (size_t i = 0; i < deltas.size(); ++i)
-              if (subset >> i & 1U) h += deltas[i];
-            lo = std::min(lo, h);
-            hi = std::max(hi, h);
-          }
-          EXPECT_EQ(table.heights_between(c, from, to), std::make_pair(lo, hi))
-              << "seed " << seed << " cell " << c << " from " << from << " to " << to;
-          ++windows;
-          wider += lo != hi;
-        }
+    const auto expected = brute(table);
+    const auto found = table.first_stranding(0);
+    ASSERT_EQ(found.has_value(), expected.has_value()) << "seed " << seed;
+    if (!found) {
+      ++safe;
+      continue;
+    }
+    ++stranded;
+    EXPECT_EQ(found->tick, *expected) << "seed " << seed;
+    EXPECT_EQ(table.occupant(found->cell, found->tick), found->robot) << "seed " << seed;
+    EXPECT_EQ(table.height(found->cell, found->tick), found->height) << "seed " << seed;
   }
-  EXPECT_GT(windows, 1000);
-  EXPECT_GT(wider, 100);  // the windows really hold changes
+  // Trips planned one after another, unchecked, strand somebody now and then.
+  EXPECT_GT(stranded, 0);
+  EXPECT_GT(safe, 0);
+}
+
+TEST(Reservations, AWayBackOverABlockStillToComeIsAStranding) {
+  // The middle of a 3x3 grid is 2 high; its only way down is (0, 1), which
+  // a promised block raises to 1 at tick 5. A robot on the middle from time
+  // 6 on can walk off; one there at time 3 could not, were the promise
+  // dropped then. A parked robot is on its cell at every time.
+  const HeightMap start = test::matrix({{0, 0, 0}, {0, 2, 0}, {0, 0, 0}});
+  coordinator::Reservations table(Grid{3, 3}, start);
+  const Grid& g = table.grid();
+  table.reserve_action(g.index(0, 1), 5, +1);
+  for (int64_t t = 6; t <= 8; ++t) table.reserve_position(0, g.index(1, 1), t);
+  table.reserve_position(0, g.index(0, 1), 9);
+  EXPECT_FALSE(table.first_stranding(0).has_value());
+  table.reserve_position(0, g.index(1, 1), 3);
+  const auto s = table.first_stranding(0);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->tick, 3);
+  EXPECT_EQ(s->robot, 0);
+  EXPECT_EQ(s->cell, g.index(1, 1));
+  EXPECT_EQ(s->height, 2);
+  EXPECT_FALSE(table.first_stranding(4).has_value());  // from then on, the block comes first
+  coordinator::Reservations parked(Grid{3, 3}, start);
+  parked.park(1, g.index(1, 1));
+  ASSERT_TRUE(parked.first_stranding(0).has_value());
+  EXPECT_EQ(parked.first_stranding(0)->robot, 1);
 }
 
 // Row 1 of a 3 x 16 grid between walls too high to climb, closed at the

@@ -12,6 +12,7 @@
 
 #include "support/Matrices.hpp"
 #include "termes/core/Schedule.hpp"
+#include "termes/sim/RestartSafety.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 
 namespace {
@@ -405,6 +406,35 @@ std::vector<Broken> broken_schedules() {
       {"makespan_too_long", stair_long, R::MakespanMismatch, 14, -1},
       {"makespan_too_short", stair_short, R::MakespanMismatch, 14, -1},
   };
+}
+
+/// Robot 0 climbs onto the tower in the middle of a 3x3 grid over the step
+/// at (0, 1), which robot 1 takes away for a tick and puts back: legal, but
+/// a restart in between would find robot 0 with no way down.
+Schedule step_taken_away(bool take_it) {
+  const HeightMap h = matrix({{0, 1, 0}, {0, 2, 0}, {0, 0, 0}});
+  Build b = Build(h, 2).initial(h).enter(0, 0, 0, 1).enter(0, 1, 0, 0).move(1, 0, 1, 1);
+  if (take_it) b.remove(2, 1, 0, 1).place(3, 1, 0, 1);
+  return b.move(4, 0, 0, 1).exit(4, 1).exit(5, 0).done();
+}
+
+TEST(RestartSafety, FindsTheFirstTickARobotCouldNotWalkOff) {
+  const Schedule s = step_taken_away(true);
+  expect_legal(s);
+  const auto stranded = termes::sim::first_stranding(s);
+  ASSERT_TRUE(stranded.has_value());
+  EXPECT_EQ(stranded->tick, 3);  // the block is gone from the start of tick 3
+  EXPECT_EQ(stranded->robot, 0);
+  EXPECT_EQ(stranded->cell, s.workspace.index(1, 1));
+  EXPECT_EQ(stranded->height, 2);
+}
+
+TEST(RestartSafety, AScheduleThatLeavesTheStepAloneStrandsNobody) {
+  const Schedule s = step_taken_away(false);
+  expect_legal(s);
+  EXPECT_FALSE(termes::sim::first_stranding(s).has_value());
+  expect_legal(staircase());
+  EXPECT_FALSE(termes::sim::first_stranding(staircase()).has_value());
 }
 
 class ScheduleCheckerRejects : public ::testing::TestWithParam<Broken> {};

@@ -19,6 +19,9 @@ constexpr size_t kRetreats = 8;
 // How far from a trip's target the blocks of the robots it may overtake
 // lie: a chain's two blocks before its own are at most two cells away.
 constexpr int32_t kOvertakeReach = 2;
+// The first delay of a trip that a restart could strand someone on; each
+// next try doubles it.
+constexpr int64_t kRestartSafeDelay = 4;
 }  // namespace
 
 Coordinator::Coordinator(const Plan& plan, const planner::TaskGraph& graph,
@@ -154,24 +157,6 @@ PlannedTrip Coordinator::plan_for(int32_t robot, int32_t task) const {
 }
 
 namespace {
-// True if every step of `back`, a leader's way back from `cell` at `hold`,
-// is legal whichever of the block actions promised between the hold and
-// the step happen. Then a coordinator that restarts at any time (and drops
-// every promised block), or a robot lost before it places its block, still
-// leaves the leader the rest of its way off the grid.
-bool way_stays(const Reservations& table, int32_t cell, const PlannedTrip& back, int64_t hold) {
-  int32_t at = cell;
-  for (const ScheduleEvent& e : back.events) {
-    if (e.action == RobotAction::Exit) return table.heights_between(at, hold, e.tick).second <= 1;
-    if (e.action != RobotAction::Move) continue;
-    const auto [from_lo, from_hi] = table.heights_between(at, hold, e.tick);
-    const auto [to_lo, to_hi] = table.heights_between(e.cell, hold, e.tick + 1);
-    if (from_hi - to_lo > 1 || to_hi - from_lo > 1) return false;
-    at = e.cell;
-  }
-  return true;
-}
-
 // Cells `leader` can walk to from `cell` on the heights at `time`, from 2
 // to `max_steps` moves away, nearest first, each as the path to it.
 std::vector<std::vector<int32_t>> retreats(const Reservations& table, int32_t cell, int64_t time,
@@ -310,7 +295,9 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
       joint.unpark(room[i]);
       back = plan_trip(joint, way_back, options_.convoy_max_expansions,
                        l.free_from + (trip.end - mine->end) + 1);
-      if (back && !way_stays(joint, cell, *back, hold)) back.reset();
+      if (!back) continue;
+      reserve_trip(joint, leader, *back, hold, cell);
+      if (joint.first_stranding(now_)) back.reset();
     }
     if (!back) {
       // Where no neighbour will do, the leader retreats (see try_retreat).
@@ -318,7 +305,6 @@ bool Coordinator::try_convoy(int32_t robot, int32_t task, PlannedTrip& trip) {
         return true;
       continue;
     }
-    reserve_trip(joint, leader, *back, hold, cell);
     table_ = std::move(joint);
     revise_way_back(leader, hold, *back);
     stats_.convoys++;
@@ -460,7 +446,7 @@ bool Coordinator::try_overtake(int32_t robot, int32_t task, PlannedTrip& trip) {
         reserve_trip(joint, others[i].robot, *t, now_, kNobody, true);
         again.push_back(std::move(*t));
       }
-      if (again.size() == n) {
+      if (again.size() == n && !joint.first_stranding(now_)) {
         table_ = std::move(joint);
         for (size_t i = 0; i < n; ++i) {
           Robot& o = robots_[others[i].robot];
@@ -553,13 +539,12 @@ bool Coordinator::try_retreat(int32_t robot, const TripRequest& req, PlannedTrip
           walk.push_back(
               ScheduleEvent{l.hold + static_cast<int64_t>(j), l.robot, RobotAction::Move, path[j]});
         back->events.insert(back->events.begin(), walk.begin(), walk.end());
-        if (!way_stays(joint, l.cell, *back, l.hold)) break;
         reserve_trip(joint, l.robot, *back, l.hold, l.cell);
         spent += back->end;
         backs.push_back(std::move(*back));
       }
     }
-    if (backs.size() == n) {
+    if (backs.size() == n && !joint.first_stranding(now_)) {
       table_ = std::move(joint);
       for (size_t i = 0; i < n; ++i) {
         revise_way_back(leaders[i].robot, leaders[i].hold, backs[i]);
@@ -579,8 +564,25 @@ bool Coordinator::try_retreat(int32_t robot, const TripRequest& req, PlannedTrip
   return false;
 }
 
-void Coordinator::commit(int32_t robot, int32_t task, const PlannedTrip& planned) {
-  reserve_trip(table_, robot, planned, now_);
+void Coordinator::commit(int32_t robot, int32_t task, PlannedTrip planned) {
+  TripRequest req = request(robot, task);
+  for (int64_t delay = kRestartSafeDelay;; delay *= 2) {
+    reserve_trip(table_, robot, planned, now_);
+    if (!table_.first_stranding(now_)) break;
+    // Take it back and start it later, when more of what it stands on is
+    // built: at the latest once the grid is quiet, where a trip walks on
+    // heights that stay and cannot strand anybody.
+    table_.release(robot, now_);
+    table_.withdraw_last_action(req.cell, planned.action_tick);
+    stats_.restart_safe_delays++;
+    req.earliest = std::min(now_ + delay, table_.quiet_from());
+    auto later = plan_trip(table_, req, options_.max_expansions);
+    if (!later)
+      throw std::logic_error(
+          "coordinator: no legal trip even on the quiet grid; is the plan legal?");
+    stats_.expansions += later->expansions;
+    planned = std::move(*later);
+  }
   record(robot, task, planned);
 }
 

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "termes/sim/WorldRules.hpp"
+
 namespace termes::coordinator {
 
 namespace {
@@ -63,21 +65,6 @@ int64_t Reservations::latest_listed_use(int32_t cell) const {
   // The past that forget_before dropped no longer matters: plans start now.
   return std::max(it == s.rend() ? int64_t{-1} : it->time,
                   changes_[cell].empty() ? int64_t{-1} : changes_[cell].back().tick);
-}
-
-std::pair<int32_t, int32_t> Reservations::heights_between(int32_t cell, int64_t from,
-                                                          int64_t to) const {
-  const int32_t start = height(cell, from);
-  int32_t lo = start, hi = start;
-  int32_t before = base_[cell];
-  for (const Change& c : changes_[cell]) {  // in tick order
-    const int32_t delta = c.height_after - before;
-    before = c.height_after;
-    if (c.tick < from) continue;
-    if (c.tick >= to) break;
-    (delta < 0 ? lo : hi) += delta;
-  }
-  return {lo, hi};
 }
 
 bool Reservations::acted_around(int32_t cell, int64_t time) const {
@@ -167,6 +154,95 @@ void Reservations::release(int32_t robot, int64_t time) {
     s.erase(end, s.end());
     last_use_[c] = latest_listed_use(c);
   }
+}
+
+std::optional<sim::Stranding> Reservations::first_stranding(int64_t from) const {
+  if (ghosts_ != 0)
+    throw std::logic_error("reservation: first_stranding() while a robot is ghosted");
+  struct Shown {  // a block action, from the time it shows
+    int64_t time;
+    int32_t cell;
+    int32_t height;
+  };
+  struct At {
+    int32_t cell;
+    int32_t robot;
+  };
+  // Called for every trip: the buffers stay between calls.
+  thread_local std::vector<int32_t> h, exit_gen, seen_gen, queue, parked;
+  thread_local std::vector<Shown> shown;
+  thread_local std::vector<std::vector<At>> at;  // by time - from
+  const auto n = static_cast<size_t>(grid_.cells());
+  h.resize(n);
+  exit_gen.assign(n, 0);
+  seen_gen.assign(n, 0);
+  shown.clear();
+  parked.clear();
+  for (auto& v : at) v.clear();
+  for (int32_t c = 0; c < grid_.cells(); ++c) {
+    h[c] = height(c, from);
+    if (parked_[c] != kNobody) parked.push_back(c);
+    for (const Change& ch : changes_[c])
+      if (ch.tick >= from) shown.push_back(Shown{ch.tick + 1, c, ch.height_after});
+    const auto& s = stays_[c];
+    for (auto it = std::lower_bound(s.begin(), s.end(), from,
+                                    [](const Stay&a, int64_t t) { return a.time < t; });
+         it != s.end(); ++it) {
+      const auto slot = static_cast<size_t>(it->time - from);
+      if (slot >= at.size()) at.resize(slot + 1);
+      at[slot].push_back(At{c, it->robot});
+    }
+  }
+  std::sort(shown.begin(), shown.end(),
+            [](const Shown& a, const Shown& b) { return a.time < b.time; });
+  // Cells known to have a walk off the grid on the current heights carry
+  // the current generation; steps are symmetric, so every cell a search
+  // from them meets has one too.
+  int32_t gen = 1, search = 0;
+  auto walks_off = [&](int32_t start) {
+    if (exit_gen[start] == gen) return true;
+    ++search;
+    queue.clear();
+    queue.push_back(start);
+    seen_gen[start] = search;
+    int32_t nb[4];
+    bool out = false;
+    for (size_t q = 0; q < queue.size() && !out; ++q) {
+      const int32_t v = queue[q];
+      if (exit_gen[v] == gen || (grid_.is_boundary(v) && sim::WorldRules::can_enter(h[v]))) {
+        out = true;
+        break;
+      }
+      for (int i = 0, k = grid_.neighbours(v, nb); i < k; ++i)
+        if (seen_gen[nb[i]] != search && sim::WorldRules::can_step(h[v], h[nb[i]])) {
+          seen_gen[nb[i]] = search;
+          queue.push_back(nb[i]);
+        }
+    }
+    if (out)
+      for (int32_t v : queue) exit_gen[v] = gen;
+    return out;
+  };
+  auto parked_stranded = [&](int64_t time) -> std::optional<sim::Stranding> {
+    for (int32_t c : parked)
+      if (!walks_off(c)) return sim::Stranding{time, parked_[c], c, h[c]};
+    return std::nullopt;
+  };
+  if (auto s = parked_stranded(from)) return s;
+  size_t next = 0;
+  for (size_t slot = 0; slot < at.size(); ++slot) {
+    if (at[slot].empty()) continue;
+    const int64_t time = from + static_cast<int64_t>(slot);
+    if (next < shown.size() && shown[next].time <= time) {
+      for (; next < shown.size() && shown[next].time <= time; ++next)
+        h[shown[next].cell] = shown[next].height;
+      ++gen;
+      if (auto s = parked_stranded(time)) return s;
+    }
+    for (const At& a : at[slot])
+      if (!walks_off(a.cell)) return sim::Stranding{time, a.robot, a.cell, h[a.cell]};
+  }
+  return std::nullopt;
 }
 
 void Reservations::extend_quiet_from(int64_t time) { quiet_from_ = std::max(quiet_from_, time); }

@@ -166,7 +166,7 @@ bool Coordinator::try_train(int32_t robot, int32_t task, const PlannedTrip& trip
       ends += t->end;
       trips[i] = std::move(*t);
     }
-    if (!ok || ends > seq_ends) {
+    if (!ok || ends > seq_ends || table_.first_stranding(now_)) {
       // Take the try back: the walks and holds, then the blocks, last first.
       for (size_t i = 0; i < m; ++i) table_.release(reqs[i].robot, reqs[i].earliest);
       for (size_t i = m; i-- > 0;) table_.withdraw_last_action(reqs[i].cell, reqs[i].act_at);

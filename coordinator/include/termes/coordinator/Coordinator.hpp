@@ -95,6 +95,7 @@ struct CoordinatorStats {
   int64_t overtakes = 0;      ///< trips planned again, still in the reservoir, behind a later one
   int64_t trains = 0;         ///< chains taken by several robots at once
   int64_t train_trips = 0;    ///< trips in those trains
+  int64_t restart_safe_delays = 0;  ///< trips started later so that no restart strands a robot
 
   CoordinatorStats& operator+=(const CoordinatorStats& o) {
     trips += o.trips;
@@ -109,6 +110,7 @@ struct CoordinatorStats {
     overtakes += o.overtakes;
     trains += o.trains;
     train_trips += o.train_trips;
+    restart_safe_delays += o.restart_safe_delays;
     return *this;
   }
   int64_t idle_ticks = 0;  ///< robot-ticks in the reservoir with no ready task to take
@@ -150,11 +152,7 @@ struct CoordinatorStats {
 /// few steps up the ramp, and waits there; a robot right behind two such
 /// leaders has both walk on together. The coordinator keeps this if the new
 /// trip comes back sooner and the return times of all sum to no more than
-/// before, and if every step of
-/// the leader's new way back is legal whichever blocks promised between its
-/// hold and that step are built (so that a restart, which drops promised
-/// blocks, or a robot lost before it builds its block, still leaves the
-/// leader a way off). Only the leader's
+/// before. Only the leader's
 /// own future positions change, and they are planned around every other
 /// promise, so all stay pairwise free of conflicts.
 ///
@@ -188,6 +186,18 @@ struct CoordinatorStats {
 /// It is kept if the last block comes sooner than with one trip after the
 /// other and the robots are back no later in sum. Every train trip is a
 /// whole trip from the reservoir, planned around every promise.
+///
+/// Restarts: a restart (or a lost robot, which resumes the build the same
+/// way) drops every promise, so a robot on the grid then must be able to
+/// walk off on the heights as they stand, though its own way back may have
+/// counted on blocks others had yet to build. So every change to the table
+/// (a trip, a convoy, an overtake, a train) is kept only if, at every
+/// future time, each robot promised a cell then can walk off the grid on
+/// the heights of that time (Reservations::first_stranding). A plain trip
+/// that fails it starts later instead, at worst on the quiet grid, where it
+/// never fails; the other changes are not made. Since the table starts
+/// empty and time only carries out its promises, no restart ever strands a
+/// robot.
 class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});
@@ -285,7 +295,10 @@ class Coordinator {
   int32_t cell_at(int32_t robot, int64_t time) const;
   /// Replaces `leader`'s events from `hold` on by `back`.
   void revise_way_back(int32_t leader, int64_t hold, const PlannedTrip& back);
-  void commit(int32_t robot, int32_t task, const PlannedTrip& trip);
+  /// Reserves `trip` and records it, unless a restart while it is out
+  /// could strand a robot (Reservations::first_stranding); then the trip is
+  /// planned again to start later, until none could.
+  void commit(int32_t robot, int32_t task, PlannedTrip trip);
   /// commit() without the reservation: the table already holds the trip.
   void record(int32_t robot, int32_t task, const PlannedTrip& trip);
   /// The robot's side of record(): `planned` is its trip now.

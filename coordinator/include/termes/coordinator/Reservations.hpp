@@ -1,9 +1,11 @@
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "termes/core/HeightMap.hpp"
+#include "termes/sim/RestartSafety.hpp"
 
 namespace termes::coordinator {
 
@@ -37,11 +39,13 @@ class Reservations {
   /// last span ends at the largest int64_t.
   void free_times(int32_t cell, int64_t from, int32_t robot,
                   std::vector<std::pair<int64_t, int64_t>>& out) const;
-  /// The lowest and highest height `cell` can have at a time in [from, to]
-  /// if any subset of the block actions promised for ticks in [from, to)
-  /// happens: what a walk there can rely on when promises may be dropped
-  /// (a restart) or never kept (a robot lost).
-  std::pair<int32_t, int32_t> heights_between(int32_t cell, int64_t from, int64_t to) const;
+  /// The first time from `from` on at which a robot promised a cell (or
+  /// parked on one) could not walk off the grid on the heights of that
+  /// moment, every block action promised before it done and none after:
+  /// what a restart then, which drops every promise, would strand. The
+  /// coordinator keeps the table free of these (see Coordinator). One
+  /// breadth-first search of the grid per promised block action.
+  std::optional<sim::Stranding> first_stranding(int64_t from) const;
   /// Latest time at which a promised walk or action depends on `cell`'s height.
   int64_t last_use(int32_t cell) const {
     return ghosts_ == 0 ? last_use_[cell] : latest_listed_use(cell);
