@@ -28,10 +28,11 @@ struct CoordinatorOptions {
   bool layered = false;
   /// Robots out on the grid that the trips of one tick may, in all, try as
   /// a convoy's leader (see Coordinator); 0 = no convoys. It bounds the
-  /// cost of a tick in which many robots set out: 2 gains about 1 % more
-  /// makespan on Table 2 with 8 robots, and takes disney_hall with 32
-  /// robots about 0.15 ms more per planning tick, past the 1 ms.
-  int32_t convoy_leaders = 1;
+  /// cost of a tick in which many robots set out. With overtake_group 2,
+  /// 2 rather than 1 gives 1331 ticks fewer over `termes bench robots`'s
+  /// 81 cells (Eiffel rmst, 8 robots: 2026 to 1980), and disney_hall with
+  /// 32 robots plans a tick in about the same median time.
+  int32_t convoy_leaders = 2;
   /// Ticks a trip must wait for others before a convoy is tried for it.
   int64_t convoy_min_wait = 4;
   /// Ticks sooner the trip must be back for a convoy to be worth it.
@@ -55,10 +56,9 @@ struct CoordinatorOptions {
   /// Most robots one trip may overtake at once, the robots for the chain's
   /// last blocks before its own; also the tries (one per group size) that
   /// the trips of one tick may make in all, which bounds a tick's cost.
-  /// 2 takes the Eiffel Tower's rmst plan with 8 robots from 2165 to 2110
-  /// ticks, at about 2.4 times the time overtakes take on disney_hall with
-  /// 32 robots (`--overtake-group`).
-  int32_t overtake_group = 1;
+  /// 2 lets a trip get ahead of the two robots for a spiral's last blocks
+  /// (`--overtake-group`; see convoy_leaders for what the two cost).
+  int32_t overtake_group = 2;
   /// Overtakes are tried only while at most this many other tasks are
   /// ready: with more, free robots have other work, and a chain is not
   /// what holds the team back.
