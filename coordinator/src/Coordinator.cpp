@@ -566,16 +566,18 @@ bool Coordinator::try_retreat(int32_t robot, const TripRequest& req, PlannedTrip
 
 void Coordinator::commit(int32_t robot, int32_t task, PlannedTrip planned) {
   TripRequest req = request(robot, task);
+  // From here on every promised trip is over: a trip that starts then walks
+  // on heights that stay, but for its own block, and strands nobody.
+  const int64_t quiet = table_.quiet_from();
   for (int64_t delay = kRestartSafeDelay;; delay *= 2) {
     reserve_trip(table_, robot, planned, now_);
-    if (!table_.first_stranding(now_)) break;
+    if (planned.events.front().tick >= quiet || !table_.first_stranding(now_)) break;
     // Take it back and start it later, when more of what it stands on is
-    // built: at the latest once the grid is quiet, where a trip walks on
-    // heights that stay and cannot strand anybody.
+    // built, at the latest on the quiet grid.
     table_.release(robot, now_);
     table_.withdraw_last_action(req.cell, planned.action_tick);
     stats_.restart_safe_delays++;
-    req.earliest = std::min(now_ + delay, table_.quiet_from());
+    req.earliest = std::min(now_ + delay, quiet);
     auto later = plan_trip(table_, req, options_.max_expansions);
     if (!later)
       throw std::logic_error(
