@@ -408,6 +408,12 @@ class WorldNode {
       // (not one that answered before the world heard it was back).
       if (it == results_seen_.end() || lost_since(robot, p.first_seen)) gone.push_back(robot);
     }
+    // A tick its dead coordinator sent only part of may lack assignments
+    // that the world never got: their robots, as far as the world knows,
+    // stayed where they were, like the ones that failed.
+    if (static_cast<int32_t>(p.assigned.size()) < p.expected)
+      for (const auto& [robot, cell] : model_.robots_on_grid())
+        if (!p.assigned.count(robot)) refused.push_back(robot);
     // A robot that failed to leave its cell still stands there, so one that
     // was to follow it in did not get there either, whatever its agent says
     // (it takes the world's account next). Applying the tick whole would
