@@ -28,6 +28,7 @@
 #include "termes/dds/Node.hpp"
 #include "termes/planner/Planner.hpp"
 #include "termes/planner/Workspace.hpp"
+#include "termes/sim/RestartSafety.hpp"
 #include "termes/sim/ScheduleChecker.hpp"
 #include "termes/sim/Simulator.hpp"
 #include "termes/world_node/WorldStateFile.hpp"
@@ -160,6 +161,10 @@ TEST(Fleet, EightAgentProcessesBuildTheTajMahal) {
   EXPECT_TRUE(verdict.ok()) << verdict.message();
   EXPECT_EQ(verdict.operations, want.operations);
   EXPECT_EQ(schedule.robots, 8);
+  // And a restart at any of its ticks would have found every robot able
+  // to walk off the grid.
+  const auto stranded = sim::first_stranding(schedule);
+  EXPECT_FALSE(stranded.has_value()) << "tick " << stranded->tick << " robot " << stranded->robot;
 }
 
 /// --order faster, the default: the coordinator simulates the plan with
