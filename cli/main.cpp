@@ -241,7 +241,7 @@ int run_check(const std::string& path, const std::string& reachability) {
   return 0;
 }
 
-int run_check_schedule(const std::string& path) {
+int run_check_schedule(const std::string& path, bool require_restart_safe) {
   const Schedule schedule = read_schedule(path);
   const auto result = sim::check_schedule(schedule);
   if (!result.ok()) {
@@ -252,14 +252,15 @@ int run_check_schedule(const std::string& path) {
              result.operations, schedule.robots, schedule.events.size(),
              schedule.initial ? "initial" : "empty");
   // Legal, but would a restart (or a lost robot) at some tick strand a robot?
-  if (const auto s = sim::first_stranding(schedule))
+  if (const auto s = sim::first_stranding(schedule)) {
     fmt::print(
         "restart-safe: no: at tick {} robot {} stands on ({}, {}) at height {} with no walk "
         "off the grid on the heights then\n",
         s->tick, s->robot, schedule.workspace.row(s->cell), schedule.workspace.col(s->cell),
         s->height);
-  else
-    fmt::print("restart-safe: yes\n");
+    return require_restart_safe ? kExitViolation : 0;
+  }
+  fmt::print("restart-safe: yes\n");
   return 0;
 }
 
@@ -527,6 +528,10 @@ int main(int argc, char** argv) {
   auto* check_sched = app.add_subcommand(
       "check-schedule",
       "Check a multi-robot schedule: exit 0 if legal, 1 with the first violation");
+  bool require_restart_safe = false;
+  check_sched->add_flag("--restart-safe", require_restart_safe,
+                        "Exit 1 as well if a restart at some tick would find a robot with no walk "
+                        "off the grid");
   check_sched->add_option("schedule", schedule_path, "termes-schedule/1 JSON file ('-' = stdin)")
       ->required();
 
@@ -795,7 +800,7 @@ int main(int argc, char** argv) {
   try {
     if (*plan) return run_plan(plan_args);
     if (*check) return run_check(check_path, reachability);
-    if (*check_sched) return run_check_schedule(schedule_path);
+    if (*check_sched) return run_check_schedule(schedule_path, require_restart_safe);
     if (*simc) return run_sim(sim_args, sim_tree->count() > 0);
     if (*benchc) {
       bench_options.check = !bench_no_check;

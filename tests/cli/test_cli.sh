@@ -151,6 +151,7 @@ if [ "$rc" -eq 0 ] && grep -q '^legal: makespan=14 operations=6 robots=2 ' "$TMP
 else
   fail "check-schedule accepts the bundled staircase (exit $rc: $(cat "$TMP/out" "$TMP/err"))"
 fi
+check "check-schedule says the staircase is restart-safe" grep -qxF 'restart-safe: yes' "$TMP/out"
 run check-schedule "$DATA/schedules/reconfigure.json"
 check "check-schedule accepts a schedule with an initial state" grep -q '^legal: .*start=initial' "$TMP/out"
 "$TERMES" check-schedule - <"$STAIR" >"$TMP/out" 2>"$TMP/err"
@@ -164,6 +165,14 @@ if [ "$rc" -eq 1 ] && grep -qxF 'illegal: tick 3 robot 1: collision: robot 0 als
 else
   fail "check-schedule rejects a collision with exit 1 (exit $rc: $(cat "$TMP/out" "$TMP/err"))"
 fi
+# Legal, but robot 1 takes away the step robot 0 climbed for a tick.
+run check-schedule "$DATA/schedules/stranded.json"
+check "check-schedule accepts a legal schedule that a restart would strand a robot in" [ "$rc" -eq 0 ]
+check "and says where and when" grep -qxF 'restart-safe: no: at tick 3 robot 0 stands on (1, 1) at height 2 with no walk off the grid on the heights then' "$TMP/out"
+run check-schedule --restart-safe "$DATA/schedules/stranded.json"
+check "check-schedule --restart-safe rejects it with exit 1" [ "$rc" -eq 1 ]
+run check-schedule --restart-safe "$STAIR"
+check "check-schedule --restart-safe accepts the staircase" [ "$rc" -eq 0 ]
 sed 's/"makespan":14/"makespan":15/' "$STAIR" >"$TMP/long.json"
 run check-schedule "$TMP/long.json"
 check "check-schedule rejects a wrong makespan with exit 1" [ "$rc" -eq 1 ]
@@ -189,7 +198,7 @@ expect_bad_input "check-schedule of a plan file" check-schedule "$PLAN" -- \
 TAJ="$DATA/taj_mahal.txt"
 run sim "$TAJ" --robots 3 -o "$TMP/taj3.json"
 if [ "$rc" -eq 0 ] && grep -q '^robots=3 tree=rmst operations=278 makespan=' "$TMP/out" &&
-  grep -q 'checked=yes' "$TMP/out"; then
+  grep -q 'checked=yes restart_safe=yes' "$TMP/out"; then
   pass "sim taj_mahal with 3 robots"
 else
   fail "sim taj_mahal with 3 robots (exit $rc: $(head -c 300 "$TMP/out" "$TMP/err"))"
