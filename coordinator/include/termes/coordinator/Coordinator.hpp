@@ -196,8 +196,9 @@ struct CoordinatorStats {
 /// the heights of that time (Reservations::first_stranding). A plain trip
 /// that fails it starts later instead, at worst on the quiet grid, where it
 /// never fails; the other changes are not made. Since the table starts
-/// empty and time only carries out its promises, no restart ever strands a
-/// robot.
+/// empty and time only carries out its promises, no restart between two
+/// ticks ever strands a robot. A tick applied only in part (a robot that
+/// fails or is lost in it) is not covered where it changes two cells.
 class Coordinator {
  public:
   Coordinator(const Plan& plan, const planner::TaskGraph& graph, CoordinatorOptions options = {});

@@ -18,7 +18,8 @@ struct Stranding {
 /// The first tick at whose start some robot on the grid has no walk off it
 /// on the heights of that moment: every block action before the tick done,
 /// none after. A schedule with none survives a restart of whoever runs it,
-/// or the loss of any robot, at any tick: with the heights frozen, every
+/// or the loss of any robot, between any two ticks (not in a tick applied
+/// only in part, which may build some of its blocks): with the heights frozen, every
 /// robot found on the grid can walk off it (the one nearest the boundary
 /// along its walk first), and nothing planned but not yet built is needed.
 /// Expects a schedule that check_schedule() finds legal; costs one
