@@ -365,8 +365,6 @@ int run_sim(SimArgs args, bool tree_given) {
   }
   std::string checked = "no", restart_safe = "unchecked";
   if (!args.no_check) {
-    // Legal is required; that no restart could strand a robot is reported.
-    restart_safe = sim::first_stranding(res.schedule) ? "no" : "yes";
     const auto verdict = sim::check_schedule(res.schedule);
     if (!verdict.ok()) {
       fmt::print(stderr, "termes: internal error: the schedule is illegal: {}\n",
@@ -374,6 +372,8 @@ int run_sim(SimArgs args, bool tree_given) {
       return 3;
     }
     checked = "yes";
+    // Legal is required; that no restart could strand a robot is reported.
+    restart_safe = sim::first_stranding(res.schedule) ? "no" : "yes";
   }
   if (!args.output.empty()) write_schedule(res.schedule, args.output);
   if (args.quiet) return 0;

@@ -13,6 +13,13 @@ namespace termes::coordinator {
 namespace {
 // Unique over every table, so that two copies that change differently never
 // share a version.
+// The first of a cell's stays (sorted by time) at `time` or later.
+template <class Stays>
+auto first_stay_from(const Stays& stays, int64_t time) {
+  return std::lower_bound(stays.begin(), stays.end(), time,
+                          [](const auto& a, int64_t t) { return a.time < t; });
+}
+
 uint64_t next_heights_version() {
   static std::atomic<uint64_t> counter{0};
   return ++counter;
@@ -53,8 +60,7 @@ std::pair<int32_t, int32_t> Reservations::height_range(int32_t cell, int64_t fro
 int32_t Reservations::occupant(int32_t cell, int64_t time) const {
   if (parked_[cell] != kNobody) return parked_[cell];
   const auto& s = stays_[cell];
-  auto it = std::lower_bound(s.begin(), s.end(), time,
-                             [](const Stay& a, int64_t t) { return a.time < t; });
+  auto it = first_stay_from(s, time);
   return it != s.end() && it->time == time && !ghosted(*it) ? it->robot : kNobody;
 }
 
@@ -81,8 +87,7 @@ void Reservations::free_times(int32_t cell, int64_t from, int32_t robot,
   if (parked_[cell] != kNobody && parked_[cell] != robot) return;
   const auto& s = stays_[cell];
   const auto& ch = changes_[cell];
-  auto si = std::lower_bound(s.begin(), s.end(), from,
-                             [](const Stay& a, int64_t t) { return a.time < t; });
+  auto si = first_stay_from(s, from);
   // An action at tick t blocks times t and t + 1.
   auto ci = std::lower_bound(ch.begin(), ch.end(), from - 1,
                              [](const Change& a, int64_t t) { return a.tick < t; });
@@ -117,8 +122,7 @@ void Reservations::ghost(int32_t robot, int64_t time) {
 void Reservations::reserve_position(int32_t robot, int32_t cell, int64_t time) {
   if (ghosts_ != 0) throw std::logic_error("reservation: a promise while a robot is ghosted");
   auto& s = stays_[cell];
-  auto it = std::lower_bound(s.begin(), s.end(), time,
-                             [](const Stay& a, int64_t t) { return a.time < t; });
+  auto it = first_stay_from(s, time);
   if (it != s.end() && it->time == time && it->robot != robot)
     throw std::logic_error("reservation: two robots promised one cell at one time");
   if (it == s.end() || it->time != time) s.insert(it, Stay{time, robot});
@@ -185,9 +189,7 @@ std::optional<sim::Stranding> Reservations::first_stranding(int64_t from) const 
     for (const Change& ch : changes_[c])
       if (ch.tick >= from) shown.push_back(Shown{ch.tick + 1, c, ch.height_after});
     const auto& s = stays_[c];
-    for (auto it = std::lower_bound(s.begin(), s.end(), from,
-                                    [](const Stay&a, int64_t t) { return a.time < t; });
-         it != s.end(); ++it) {
+    for (auto it = first_stay_from(s, from); it != s.end(); ++it) {
       const auto slot = static_cast<size_t>(it->time - from);
       if (slot >= at.size()) at.resize(slot + 1);
       at[slot].push_back(At{c, it->robot});
@@ -251,8 +253,7 @@ void Reservations::forget_before(int64_t time) {
   heights_version_ = next_heights_version();
   for (int32_t c = 0; c < grid_.cells(); ++c) {
     auto& s = stays_[c];
-    auto sit = std::lower_bound(s.begin(), s.end(), time,
-                                [](const Stay& a, int64_t t) { return a.time < t; });
+    auto sit = first_stay_from(s, time);
     s.erase(s.begin(), sit);
     // Keep the change at time - 2 or later: acted_around() looks one tick back.
     auto& ch = changes_[c];
